@@ -1,0 +1,28 @@
+# Core algorithms: no rendering or file-format dependencies beyond reading meshes.
+add_library(embed
+  src/read_polygon_soup.cpp
+  src/mesh_validation.cpp
+  src/refinable_mesh.cpp
+  src/layout.cpp
+  src/landmarks.cpp
+  src/problem.cpp
+  src/embedding.cpp
+  src/path_search.cpp
+  src/conflicts.cpp
+  src/greedy.cpp
+  src/patches.cpp
+  src/embedding_file.cpp
+  src/shapes.cpp
+)
+add_library(embed::embed ALIAS embed)
+target_include_directories(embed PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(embed PUBLIC Eigen3::Eigen OpenMeshCore PRIVATE CGAL::CGAL)
+
+# Writers for VTK, glTF, OBJ; kept apart so the core does not link VTK.
+add_library(embed_io
+  src/io/export.cpp
+  src/io/atomic_output.cpp
+)
+add_library(embed::io ALIAS embed_io)
+target_include_directories(embed_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(embed_io PUBLIC Eigen3::Eigen PRIVATE TinyGLTF::TinyGLTF ${VTK_LIBRARIES})

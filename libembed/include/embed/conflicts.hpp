@@ -1,0 +1,52 @@
+#pragma once
+// Candidate paths of the unembedded layout edges and the conflicts between
+// them (Sec. 4.3, 4.4.2, Fig. 9): (a) candidates that intersect, (b) wrong
+// order inside a sector formed by embedded edges, (c) wrong cyclic order
+// around a landmark with no embedded edge. Used by the greedy orders and by
+// branch-and-bound alike.
+#include "embed/embedding.hpp"
+#include "embed/path_search.hpp"
+
+#include <optional>
+#include <vector>
+
+namespace embed {
+
+/// One candidate per layout edge (indexed by layout edge); nullopt for
+/// embedded edges and for blocked ones (see `blocked`).
+struct CandidatePaths {
+  std::vector<std::optional<VirtualPath>> paths;
+  std::vector<char> blocked;  ///< unembedded edge without any valid path
+  double total_length() const;
+  bool any_blocked() const;
+};
+
+/// Computes candidates for every unembedded edge.
+CandidatePaths compute_candidates(const Embedding& embedding, PathSearch& search,
+                                  StepWeight* weight = nullptr);
+
+/// After inserting a path, recomputes the candidates that conflicted with it
+/// (`recompute`) and those that the insertion made invalid; keeps the rest.
+/// Clears the candidate of the inserted edge.
+void update_candidates(const Embedding& embedding, PathSearch& search, CandidatePaths& candidates,
+                       int inserted_l_edge, const std::vector<int>& recompute,
+                       StepWeight* weight = nullptr);
+
+enum class ConflictKind { Intersection, SectorOrder, CyclicOrder };
+
+struct Conflict {
+  int l_edge_a, l_edge_b;
+  ConflictKind kind;
+};
+
+/// Conflict graph over layout edges.
+struct ConflictSet {
+  std::vector<Conflict> conflicts;
+  std::vector<std::vector<int>> partners;  ///< per layout edge, edges it conflicts with
+  std::vector<char> is_conflicting;        ///< per layout edge: in C(s)
+  int num_conflicting() const;
+};
+
+ConflictSet find_conflicts(const Embedding& embedding, const CandidatePaths& candidates);
+
+}  // namespace embed

@@ -1,0 +1,29 @@
+#pragma once
+// Landmarks: which target vertex each layout vertex sits on.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace embed {
+
+class RefinableMesh;
+
+/// Reads a landmark file: line i gives the 0-based target vertex of layout
+/// vertex i, as `id`, `id x y z` (SHREC/BIM .vts) or `lk id` (.pinned).
+/// Blank lines and lines starting with '#' are skipped.
+/// @throw InputError naming file and line for malformed lines, a count
+///        different from `num_layout_vertices`, or an index out of range.
+std::vector<int> read_landmark_file(const std::string& path, int num_layout_vertices,
+                                    int num_target_vertices);
+
+struct SnappedLandmarks {
+  std::vector<int> target_vertices;
+  std::vector<double> distances;  ///< from each layout vertex to its landmark
+};
+
+/// Each layout vertex takes the nearest interior target vertex not already
+/// taken by an earlier layout vertex (CGAL kd-tree, incremental search).
+SnappedLandmarks snap_landmarks(const std::vector<Eigen::Vector3d>& layout_points,
+                                const RefinableMesh& target);
+
+}  // namespace embed

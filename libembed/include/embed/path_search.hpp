@@ -1,0 +1,48 @@
+#pragma once
+// Shortest valid paths for unembedded layout edges (Sec. 3.1, 3.3): A* over
+// the virtual graph of target vertices and edge midpoints, with the
+// straight-line distance as the (admissible) heuristic. Search buffers are
+// timestamped, so a query only touches what it explores.
+#include "embed/embedding.hpp"
+
+#include <optional>
+#include <vector>
+
+namespace embed {
+
+/// Multiplies the length of each step; must be >= 1 everywhere so that the
+/// straight-line heuristic stays admissible.
+class StepWeight {
+public:
+  virtual ~StepWeight() = default;
+  /// Factor for a step ending at `node` on a path between landmarks t_s and t_t.
+  virtual double factor(const Embedding& embedding, int node, int t_s, int t_t) = 0;
+};
+
+class PathSearch {
+public:
+  /// Shortest valid path for unembedded layout edge l_e in the current
+  /// state, or nullopt if it is blocked. `weight` (optional) changes the
+  /// metric; the returned length is always the Euclidean length.
+  std::optional<VirtualPath> shortest_path(const Embedding& embedding, int l_e,
+                                           StepWeight* weight = nullptr);
+
+  /// Number of nodes settled by all queries so far (a work measure).
+  long long settled_nodes() const { return settled_; }
+
+private:
+  struct HeapEntry {
+    double f;
+    int node;
+    bool operator>(const HeapEntry& o) const { return f > o.f || (f == o.f && node > o.node); }
+  };
+  std::vector<double> dist_;
+  std::vector<int> parent_;
+  std::vector<unsigned> stamp_;
+  std::vector<unsigned> closed_stamp_;
+  std::vector<HeapEntry> heap_;
+  unsigned query_ = 0;
+  long long settled_ = 0;
+};
+
+}  // namespace embed

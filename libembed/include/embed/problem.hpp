@@ -1,0 +1,56 @@
+#pragma once
+// Loading an embedding problem: target, layout and landmarks, checked up
+// front so that no work starts on input that cannot be embedded.
+#include "embed/layout.hpp"
+#include "embed/mesh_validation.hpp"
+#include "embed/polygon_soup.hpp"
+#include "embed/refinable_mesh.hpp"
+
+#include <string>
+#include <vector>
+
+namespace embed {
+
+enum class OrientationPolicy {
+  Auto,  ///< flip the layout when its orientation is clearly opposite to the target's
+  Flip,  ///< always reverse the layout
+  Keep,  ///< never reverse it
+};
+
+struct ProblemOptions {
+  std::string target_path;
+  std::string layout_path;
+  std::string landmarks_path;  ///< empty: snap layout vertices to nearest target vertices
+  OrientationPolicy orientation = OrientationPolicy::Auto;
+  /// Auto flips when at least this fraction of the layout's face area
+  /// (placed at the landmarks) faces against the target normals.
+  double flip_area_fraction = 0.8;
+  /// Warn when snapping moves a layout vertex farther than this fraction of
+  /// the target's bounding-box diagonal.
+  double far_snap_fraction = 0.05;
+};
+
+struct Problem {
+  PolygonSoup target_soup;
+  PolygonSoup layout_soup;  ///< as used, i.e. after a flip
+  SurfaceTopology target_topology;
+  SurfaceTopology layout_topology;
+  RefinableMesh target;
+  LayoutMesh layout;
+  std::vector<int> landmarks;  ///< target vertex per layout vertex
+  bool layout_flipped = false;
+  /// Fraction of layout face area (at the landmarks) facing against the
+  /// target normals, as given in the file (before any flip).
+  double opposed_area_fraction = 0;
+  std::vector<std::string> warnings;
+};
+
+/// @throw InputError naming the file and element of the first problem.
+Problem load_problem(const ProblemOptions& options);
+
+/// Fraction of the layout's face area, with each face placed at its
+/// landmarks, whose vector area points against the target's vertex normals.
+double opposed_area_fraction(const LayoutMesh& layout, const RefinableMesh& target,
+                             const std::vector<int>& landmarks);
+
+}  // namespace embed

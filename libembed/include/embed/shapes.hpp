@@ -1,0 +1,28 @@
+#pragma once
+// Meshes made in code, for tests, examples and benchmarks.
+#include "embed/polygon_soup.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace embed::shapes {
+
+/// Unit sphere: icosahedron with each face split into frequency^2 triangles,
+/// vertices projected onto the sphere. 20*frequency^2 faces.
+PolygonSoup icosphere(int frequency);
+
+/// Axis-aligned cube layout, vertices at (+-1/sqrt3, ...), outward quads.
+PolygonSoup cube_layout();
+
+/// Regular tetrahedron layout, outward triangles.
+PolygonSoup tetrahedron_layout();
+
+/// Flat triangulated grid in the xy-plane, normal +z: vertices (i, j) for
+/// 0 <= i <= nx, 0 <= j <= ny at index j*(nx+1)+i, each cell split by its
+/// diagonal. A disk.
+PolygonSoup grid_disk(int nx, int ny);
+
+/// `count` distinct vertex indices in [0, num_vertices), from a seeded generator.
+std::vector<int> random_vertices(int count, int num_vertices, std::uint64_t seed);
+
+}  // namespace embed::shapes

@@ -1,0 +1,107 @@
+#include "embed/path_search.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <limits>
+
+namespace embed {
+
+namespace {
+bool contains(const std::vector<int>& v, int x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
+}  // namespace
+
+std::optional<VirtualPath> PathSearch::shortest_path(const Embedding& embedding, int l_e,
+                                                     StepWeight* weight) {
+  const LayoutMesh& layout = embedding.layout();
+  const RefinableMesh& mesh = embedding.mesh();
+  const auto l_h = layout.halfedge_handle(layout.edge_handle(l_e), 0);
+  const int t_s = embedding.landmark(layout.from_vertex_handle(l_h).idx());
+  const int t_t = embedding.landmark(layout.to_vertex_handle(l_h).idx());
+  const int source = VirtualNode::of_vertex(t_s);
+  const int goal = VirtualNode::of_vertex(t_t);
+  const std::vector<int> leave_through = embedding.allowed_ring_nodes(l_h);
+  const std::vector<int> arrive_through =
+      embedding.allowed_ring_nodes(layout.opposite_halfedge_handle(l_h));
+
+  const size_t num_nodes = 2 * static_cast<size_t>(std::max(mesh.num_vertices(), mesh.num_edges())) + 2;
+  if (stamp_.size() < num_nodes) {
+    dist_.resize(num_nodes);
+    parent_.resize(num_nodes);
+    stamp_.resize(num_nodes, 0);
+    closed_stamp_.resize(num_nodes, 0);
+  }
+  if (++query_ == 0) {  // wrapped: forget all stamps
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    std::fill(closed_stamp_.begin(), closed_stamp_.end(), 0);
+    query_ = 1;
+  }
+  const Eigen::Vector3d goal_pos = mesh.position(t_t);
+  heap_.clear();
+  auto push = [&](int node, double g, int parent) {
+    dist_[node] = g;
+    parent_[node] = parent;
+    stamp_[node] = query_;
+    heap_.push_back({g + (embedding.node_position(node) - goal_pos).norm(), node});
+    std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+  };
+  push(source, 0.0, -1);
+
+  auto relax = [&](int u, const Eigen::Vector3d& u_pos, int w) {
+    if (w == goal) {
+      if (!contains(arrive_through, u)) return;
+    } else if (!embedding.is_node_free(w)) {
+      return;
+    }
+    if (u == source && !contains(leave_through, w)) return;
+    if (closed_stamp_[w] == query_) return;
+    double step = (embedding.node_position(w) - u_pos).norm();
+    if (weight) step *= weight->factor(embedding, w, t_s, t_t);
+    const double g = dist_[u] + step;
+    if (stamp_[w] != query_ || g < dist_[w]) push(w, g, u);
+  };
+
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+    const int u = heap_.back().node;
+    heap_.pop_back();
+    if (closed_stamp_[u] == query_) continue;
+    closed_stamp_[u] = query_;
+    ++settled_;
+    if (u == goal) {
+      VirtualPath path;
+      for (int x = goal; x != -1; x = parent_[x]) path.nodes.push_back(x);
+      std::reverse(path.nodes.begin(), path.nodes.end());
+      for (size_t i = 0; i + 1 < path.nodes.size(); ++i)
+        path.length += (embedding.node_position(path.nodes[i + 1]) -
+                        embedding.node_position(path.nodes[i])).norm();
+      return path;
+    }
+    const Eigen::Vector3d u_pos = embedding.node_position(u);
+    const int i = VirtualNode::index(u);
+    if (VirtualNode::is_vertex(u)) {
+      const int start = mesh.out_halfedge(i);
+      int h = start;
+      do {
+        if (embedding.path_on_edge(RefinableMesh::edge_of(h)) == -1)
+          relax(u, u_pos, VirtualNode::of_vertex(mesh.to_vertex(h)));
+        if (!mesh.is_boundary_halfedge(h))
+          relax(u, u_pos, VirtualNode::of_edge(RefinableMesh::edge_of(mesh.next(h))));
+        h = mesh.cw_rotated(h);
+      } while (h != start);
+    } else {
+      for (int side = 0; side < 2; ++side) {
+        const int h = RefinableMesh::halfedge_of(i, side);
+        if (mesh.is_boundary_halfedge(h)) continue;
+        const int n = mesh.next(h), p = mesh.prev(h);
+        relax(u, u_pos, VirtualNode::of_vertex(mesh.to_vertex(n)));
+        relax(u, u_pos, VirtualNode::of_edge(RefinableMesh::edge_of(n)));
+        relax(u, u_pos, VirtualNode::of_edge(RefinableMesh::edge_of(p)));
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace embed

@@ -1,0 +1,129 @@
+#include "embed/problem.hpp"
+
+#include "embed/errors.hpp"
+#include "embed/landmarks.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace embed {
+
+namespace {
+
+Eigen::Vector3d vertex_normal(const RefinableMesh& mesh, int v) {
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  const int start = mesh.out_halfedge(v);
+  int h = start;
+  do {
+    if (!mesh.is_boundary_halfedge(h)) {
+      const auto c = mesh.face_vertices(mesh.face(h));
+      n += (mesh.position(c[1]) - mesh.position(c[0])).cross(mesh.position(c[2]) - mesh.position(c[0]));
+    }
+    h = mesh.cw_rotated(h);
+  } while (h != start);
+  return n;
+}
+
+std::string fixed(double x, int digits) {
+  std::ostringstream s;
+  s.precision(digits);
+  s << std::fixed << x;
+  return s.str();
+}
+
+}  // namespace
+
+double opposed_area_fraction(const LayoutMesh& layout, const RefinableMesh& target,
+                             const std::vector<int>& landmarks) {
+  double opposed = 0, total = 0;
+  for (auto l_f : layout.faces()) {
+    std::vector<int> corners;
+    for (auto l_v : layout.fv_range(l_f)) corners.push_back(landmarks[l_v.idx()]);
+    Eigen::Vector3d area = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::Zero();
+    for (size_t i = 0; i < corners.size(); ++i) {
+      area += 0.5 * target.position(corners[i]).cross(target.position(corners[(i + 1) % corners.size()]));
+      normal += vertex_normal(target, corners[i]).normalized();
+    }
+    const double a = area.norm();
+    total += a;
+    if (area.dot(normal) < 0) opposed += a;
+  }
+  return total > 0 ? opposed / total : 0.0;
+}
+
+Problem load_problem(const ProblemOptions& options) {
+  Problem problem;
+  problem.target_soup = read_polygon_soup(options.target_path);
+  problem.target_topology = validate_target(problem.target_soup);
+  problem.layout_soup = read_polygon_soup(options.layout_path);
+  problem.layout_topology = validate_layout(problem.layout_soup);
+
+  const SurfaceTopology& t = problem.target_topology;
+  const SurfaceTopology& l = problem.layout_topology;
+  if (t.euler_characteristic() != l.euler_characteristic() || t.is_closed() != l.is_closed()) {
+    auto describe = [](const SurfaceTopology& s) {
+      return std::string(s.is_closed() ? "closed" : "a disk") + ", Euler characteristic " +
+             std::to_string(s.euler_characteristic());
+    };
+    throw InputError(options.layout_path + ": layout is " + describe(l) + " but target " +
+                     options.target_path + " is " + describe(t) + "; they must match");
+  }
+
+  problem.target = RefinableMesh(problem.target_soup);
+  problem.layout = make_layout_mesh(problem.layout_soup);
+  const int num_layout_vertices = static_cast<int>(problem.layout_soup.points.size());
+  if (num_layout_vertices > problem.target.num_vertices())
+    throw InputError(options.layout_path + ": layout has " + std::to_string(num_layout_vertices) +
+                     " vertices, more than the target's " +
+                     std::to_string(problem.target.num_vertices()));
+
+  if (!options.landmarks_path.empty()) {
+    problem.landmarks = read_landmark_file(options.landmarks_path, num_layout_vertices,
+                                           problem.target.num_vertices());
+    std::vector<int> owner(problem.target.num_vertices(), -1);
+    for (int l_v = 0; l_v < num_layout_vertices; ++l_v) {
+      const int t_v = problem.landmarks[l_v];
+      if (owner[t_v] >= 0)
+        throw InputError(options.landmarks_path + ": layout vertices " + std::to_string(owner[t_v]) +
+                         " and " + std::to_string(l_v) + " both sit on target vertex " +
+                         std::to_string(t_v));
+      owner[t_v] = l_v;
+      if (problem.target.is_boundary_vertex(t_v))
+        throw InputError(options.landmarks_path + ": landmark of layout vertex " + std::to_string(l_v) +
+                         " (target vertex " + std::to_string(t_v) +
+                         ") lies on the target boundary; landmarks must be interior");
+    }
+  } else {
+    const SnappedLandmarks snapped = snap_landmarks(problem.layout_soup.points, problem.target);
+    problem.landmarks = snapped.target_vertices;
+    Eigen::Vector3d lo = problem.target_soup.points[0], hi = lo;
+    for (const auto& p : problem.target_soup.points) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const double diagonal = (hi - lo).norm();
+    for (int l_v = 0; l_v < num_layout_vertices; ++l_v)
+      if (snapped.distances[l_v] > options.far_snap_fraction * diagonal)
+        problem.warnings.push_back("layout vertex " + std::to_string(l_v) + " moved " +
+                                   fixed(100 * snapped.distances[l_v] / diagonal, 1) +
+                                   "% of the target's bounding-box diagonal to target vertex " +
+                                   std::to_string(snapped.target_vertices[l_v]));
+  }
+
+  problem.opposed_area_fraction = opposed_area_fraction(problem.layout, problem.target, problem.landmarks);
+  const bool flip = options.orientation == OrientationPolicy::Flip ||
+                    (options.orientation == OrientationPolicy::Auto &&
+                     problem.opposed_area_fraction >= options.flip_area_fraction);
+  if (flip) {
+    problem.layout_soup = reversed(problem.layout_soup);
+    problem.layout = make_layout_mesh(problem.layout_soup);
+    problem.layout_flipped = true;
+    if (options.orientation == OrientationPolicy::Auto)
+      problem.warnings.push_back(
+          "layout orientation reversed: " + fixed(100 * problem.opposed_area_fraction, 0) +
+          "% of its face area faces against the target's normals (use --keep-orientation to prevent)");
+  }
+  return problem;
+}
+
+}  // namespace embed

@@ -1,0 +1,26 @@
+#pragma once
+// Checks of an embedding that do not trust the code under test: they use
+// only the refined mesh's face list, vertex positions, the paths and the
+// layout's rotation system.
+#include "embed/embedding.hpp"
+
+#include <string>
+#include <vector>
+
+namespace embed::testing {
+
+/// Problems with paths (endpoints, chains of mesh edges, shared vertices)
+/// and cyclic orders at landmarks. Empty when all invariants hold.
+std::vector<std::string> check_paths(const Embedding& embedding);
+
+/// Sum of the Euclidean lengths of all path segments.
+double recomputed_cost(const Embedding& embedding);
+
+/// Face regions separated by path edges: their count and Euler characteristics.
+struct Regions {
+  int count = 0;
+  std::vector<int> euler;  ///< per region
+};
+Regions face_regions(const Embedding& embedding);
+
+}  // namespace embed::testing

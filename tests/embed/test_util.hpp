@@ -1,0 +1,54 @@
+#pragma once
+// Small helpers shared by the tests: temporary files and soups on disk.
+#include "embed/polygon_soup.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+namespace embed::testing {
+
+/// A fresh directory under the system temp dir, removed at scope exit.
+class TempDir {
+public:
+  TempDir() {
+    std::random_device rd;
+    path_ = std::filesystem::temp_directory_path() / ("le-test-" + std::to_string(rd()) + std::to_string(rd()));
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  const std::filesystem::path& path() const { return path_; }
+
+private:
+  std::filesystem::path path_;
+};
+
+inline std::string write_obj(const std::string& path, const PolygonSoup& soup) {
+  std::ofstream out(path);
+  out.precision(17);
+  for (const auto& p : soup.points) out << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+  for (const auto& f : soup.faces) {
+    out << 'f';
+    for (int v : f) out << ' ' << v + 1;
+    out << '\n';
+  }
+  return path;
+}
+
+inline std::string write_text(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+  return path;
+}
+
+/// Path of a file in ../shared/data, or "" when that folder is not there.
+inline std::string shared_data(const std::string& relative) {
+  const std::filesystem::path p = std::filesystem::path(LE_SHARED_DATA) / relative;
+  return std::filesystem::exists(p) ? p.string() : std::string();
+}
+
+}  // namespace embed::testing
