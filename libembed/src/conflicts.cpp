@@ -70,25 +70,6 @@ int position_in_face(const RefinableMesh& mesh, int f, int node) {
   return -1;
 }
 
-/// Face crossed by a step between two nodes, or -1 for a step along an edge.
-int face_of_step(const RefinableMesh& mesh, int a, int b) {
-  if (VirtualNode::is_vertex(a) && VirtualNode::is_vertex(b)) return -1;
-  if (VirtualNode::is_vertex(a)) std::swap(a, b);
-  const int e = VirtualNode::index(a);
-  for (int side = 0; side < 2; ++side) {
-    const int h = RefinableMesh::halfedge_of(e, side);
-    if (mesh.is_boundary_halfedge(h)) continue;
-    if (VirtualNode::is_vertex(b)) {
-      if (VirtualNode::of_vertex(mesh.to_vertex(mesh.next(h))) == b) return mesh.face(h);
-    } else {
-      const int eb = VirtualNode::index(b);
-      if (RefinableMesh::edge_of(mesh.next(h)) == eb || RefinableMesh::edge_of(mesh.prev(h)) == eb)
-        return mesh.face(h);
-    }
-  }
-  return -1;
-}
-
 bool chords_cross(int a, int b, int c, int d) {
   if (a == c || a == d || b == c || b == d) return false;  // shared points are handled as nodes
   if (a > b) std::swap(a, b);
@@ -127,7 +108,7 @@ ConflictSet find_conflicts(const Embedding& embedding, const CandidatePaths& can
     for (size_t i = 1; i + 1 < nodes.size(); ++i) occupied.push_back({nodes[i], l_e});
     for (size_t i = 0; i + 1 < nodes.size(); ++i) {
       const int a = nodes[i], b = nodes[i + 1];
-      const int f = face_of_step(mesh, a, b);
+      const int f = embedding.step_face(a, b);
       if (f >= 0) {
         chords.push_back({f, position_in_face(mesh, f, a), position_in_face(mesh, f, b), l_e});
       } else {

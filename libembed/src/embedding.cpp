@@ -22,6 +22,34 @@ Embedding::Embedding(const LayoutMesh& layout, RefinableMesh target, std::vector
   lengths_.assign(layout.n_edges(), 0.0);
 }
 
+int Embedding::step_face(int a, int b) const {
+  if (VirtualNode::is_vertex(a) && VirtualNode::is_vertex(b)) return RefinableMesh::kInvalid;
+  if (VirtualNode::is_vertex(a)) std::swap(a, b);
+  const int e = VirtualNode::index(a);
+  for (int side = 0; side < 2; ++side) {
+    const int h = RefinableMesh::halfedge_of(e, side);
+    if (mesh_.is_boundary_halfedge(h)) continue;
+    if (VirtualNode::is_vertex(b)) {
+      if (VirtualNode::of_vertex(mesh_.to_vertex(mesh_.next(h))) == b) return mesh_.face(h);
+    } else {
+      const int eb = VirtualNode::index(b);
+      if (RefinableMesh::edge_of(mesh_.next(h)) == eb || RefinableMesh::edge_of(mesh_.prev(h)) == eb)
+        return mesh_.face(h);
+    }
+  }
+  return RefinableMesh::kInvalid;
+}
+
+bool Embedding::crosses_itself(const VirtualPath& path) const {
+  std::vector<int> faces;
+  for (size_t i = 0; i + 1 < path.nodes.size(); ++i) {
+    const int f = step_face(path.nodes[i], path.nodes[i + 1]);
+    if (f != RefinableMesh::kInvalid) faces.push_back(f);
+  }
+  std::sort(faces.begin(), faces.end());
+  return std::adjacent_find(faces.begin(), faces.end()) != faces.end();
+}
+
 Eigen::Vector3d Embedding::node_position(int node) const {
   const int i = VirtualNode::index(node);
   return VirtualNode::is_vertex(node) ? mesh_.position(i) : mesh_.edge_midpoint(i);
@@ -135,6 +163,7 @@ bool Embedding::is_valid_path(int l_e, const VirtualPath& path) const {
 
 void Embedding::insert_path(int l_e, const VirtualPath& path) {
   assert(!is_embedded(l_e));
+  if (crosses_itself(path)) throw std::logic_error("insert_path: path crosses itself inside a triangle");
   records_.push_back({l_e, mesh_.num_splits()});
   std::vector<int> vertices;
   vertices.reserve(path.nodes.size());

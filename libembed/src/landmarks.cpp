@@ -11,7 +11,10 @@
 #include <CGAL/property_map.h>
 #include <boost/iterator/counting_iterator.hpp>
 
+#include <Eigen/Geometry>
+
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 namespace embed {
@@ -59,42 +62,106 @@ std::vector<int> read_landmark_file(const std::string& path, int num_layout_vert
   return ids;
 }
 
-SnappedLandmarks snap_landmarks(const std::vector<Eigen::Vector3d>& layout_points,
-                                const RefinableMesh& target) {
+namespace {
+
+/// Nearest-vertex queries on the target (CGAL kd-tree over vertex indices).
+class VertexTree {
   using Kernel = CGAL::Simple_cartesian<double>;
   using Point = Kernel::Point_3;
-  std::vector<Point> points;
-  points.reserve(target.num_vertices());
-  for (int v = 0; v < target.num_vertices(); ++v) {
-    const auto& p = target.position(v);
-    points.emplace_back(p.x(), p.y(), p.z());
-  }
   using PointMap = CGAL::Pointer_property_map<Point>::type;
   using Traits = CGAL::Search_traits_adapter<int, PointMap, CGAL::Search_traits_3<Kernel>>;
   using Distance = CGAL::Distance_adapter<int, PointMap, CGAL::Euclidean_distance<CGAL::Search_traits_3<Kernel>>>;
   using Search = CGAL::Orthogonal_incremental_neighbor_search<Traits, Distance>;
   using Tree = Search::Tree;
-  PointMap point_map = CGAL::make_property_map(points);
-  Tree tree(boost::counting_iterator<int>(0), boost::counting_iterator<int>(target.num_vertices()),
-            Tree::Splitter(), Traits(point_map));
 
+public:
+  explicit VertexTree(const RefinableMesh& target) {
+    points_.reserve(target.num_vertices());
+    for (int v = 0; v < target.num_vertices(); ++v) {
+      const auto& p = target.position(v);
+      points_.emplace_back(p.x(), p.y(), p.z());
+    }
+    map_ = CGAL::make_property_map(points_);
+    tree_ = std::make_unique<Tree>(boost::counting_iterator<int>(0),
+                                   boost::counting_iterator<int>(target.num_vertices()), Tree::Splitter(),
+                                   Traits(map_));
+  }
+  /// Nearest vertex for which `accept` holds, or -1.
+  template <class Accept>
+  int nearest(const Eigen::Vector3d& q, Accept accept) const {
+    Search search(*tree_, Point(q.x(), q.y(), q.z()), 0.0, true, Distance(map_));
+    for (auto it = search.begin(); it != search.end(); ++it)
+      if (accept(it->first)) return it->first;
+    return -1;
+  }
+
+private:
+  std::vector<Point> points_;
+  PointMap map_;
+  std::unique_ptr<Tree> tree_;
+};
+
+}  // namespace
+
+SnappedLandmarks snap_landmarks(const std::vector<Eigen::Vector3d>& layout_points,
+                                const RefinableMesh& target) {
+  const VertexTree tree(target);
   SnappedLandmarks result;
   std::vector<char> taken(target.num_vertices(), 0);
   for (const auto& q : layout_points) {
-    Search search(tree, Point(q.x(), q.y(), q.z()), 0.0, true, Distance(point_map));
-    int chosen = -1;
-    for (auto it = search.begin(); it != search.end(); ++it) {
-      const int v = it->first;
-      if (taken[v] || target.is_boundary_vertex(v)) continue;
-      chosen = v;
-      break;
-    }
+    const int chosen = tree.nearest(q, [&](int v) { return !taken[v] && !target.is_boundary_vertex(v); });
     if (chosen < 0) throw InputError("layout has more vertices than the target has interior vertices");
     taken[chosen] = 1;
     result.target_vertices.push_back(chosen);
     result.distances.push_back((target.position(chosen) - q).norm());
   }
   return result;
+}
+
+std::vector<Eigen::Vector3d> fit_to_target(std::vector<Eigen::Vector3d> points, const RefinableMesh& target) {
+  auto box_of = [](auto begin, auto end) {
+    Eigen::AlignedBox3d box;
+    for (auto it = begin; it != end; ++it) box.extend(*it);
+    return box;
+  };
+  std::vector<Eigen::Vector3d> target_points;
+  for (int v = 0; v < target.num_vertices(); ++v) target_points.push_back(target.position(v));
+  const auto target_box = box_of(target_points.begin(), target_points.end());
+  const auto box = box_of(points.begin(), points.end());
+  const double diagonal = box.diagonal().norm();
+  if (!(diagonal > 0)) return points;
+  const double initial_scale = target_box.diagonal().norm() / diagonal;
+  for (auto& p : points) p = target_box.center() + initial_scale * (p - box.center());
+
+  // Refine scale and translation by least squares against the nearest
+  // target vertices (ICP restricted to uniform scaling and translation).
+  const VertexTree tree(target);
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    std::vector<Eigen::Vector3d> nearest;
+    for (const auto& p : points) nearest.push_back(target.position(tree.nearest(p, [](int) { return true; })));
+    Eigen::Vector3d mean_p = Eigen::Vector3d::Zero(), mean_q = Eigen::Vector3d::Zero();
+    for (size_t i = 0; i < points.size(); ++i) {
+      mean_p += points[i];
+      mean_q += nearest[i];
+    }
+    mean_p /= points.size();
+    mean_q /= points.size();
+    double num = 0, den = 0;
+    for (size_t i = 0; i < points.size(); ++i) {
+      num += (points[i] - mean_p).dot(nearest[i] - mean_q);
+      den += (points[i] - mean_p).squaredNorm();
+    }
+    const double scale = den > 0 ? num / den : 1.0;
+    if (!(scale > 0)) break;
+    double moved = 0;
+    for (auto& p : points) {
+      const Eigen::Vector3d q = mean_q + scale * (p - mean_p);
+      moved = std::max(moved, (q - p).norm());
+      p = q;
+    }
+    if (moved < 1e-9 * target_box.diagonal().norm()) break;
+  }
+  return points;
 }
 
 }  // namespace embed

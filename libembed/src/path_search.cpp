@@ -14,6 +14,16 @@ bool contains(const std::vector<int>& v, int x) {
 
 std::optional<VirtualPath> PathSearch::shortest_path(const Embedding& embedding, int l_e,
                                                      StepWeight* weight) {
+  auto path = search(embedding, l_e, weight);
+  // A non-Euclidean metric can make a path cross itself inside a triangle
+  // (the triangle inequality no longer holds); fall back to the Euclidean
+  // path, which cannot.
+  if (path && weight && embedding.crosses_itself(*path)) path = search(embedding, l_e, nullptr);
+  if (path && embedding.crosses_itself(*path)) return std::nullopt;
+  return path;
+}
+
+std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_e, StepWeight* weight) {
   const LayoutMesh& layout = embedding.layout();
   const RefinableMesh& mesh = embedding.mesh();
   const auto l_h = layout.halfedge_handle(layout.edge_handle(l_e), 0);

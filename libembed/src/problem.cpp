@@ -24,6 +24,21 @@ Eigen::Vector3d vertex_normal(const RefinableMesh& mesh, int v) {
   return n;
 }
 
+struct Box {
+  Eigen::Vector3d lo, hi;
+  double diagonal() const { return (hi - lo).norm(); }
+  Eigen::Vector3d center() const { return 0.5 * (lo + hi); }
+};
+
+Box bounding_box(const std::vector<Eigen::Vector3d>& points) {
+  Box box{points[0], points[0]};
+  for (const auto& p : points) {
+    box.lo = box.lo.cwiseMin(p);
+    box.hi = box.hi.cwiseMax(p);
+  }
+  return box;
+}
+
 std::string fixed(double x, int digits) {
   std::ostringstream s;
   s.precision(digits);
@@ -94,14 +109,12 @@ Problem load_problem(const ProblemOptions& options) {
                          ") lies on the target boundary; landmarks must be interior");
     }
   } else {
-    const SnappedLandmarks snapped = snap_landmarks(problem.layout_soup.points, problem.target);
+    const Box target_box = bounding_box(problem.target_soup.points);
+    std::vector<Eigen::Vector3d> layout_points = problem.layout_soup.points;
+    if (options.fit_layout_to_target) layout_points = fit_to_target(layout_points, problem.target);
+    const SnappedLandmarks snapped = snap_landmarks(layout_points, problem.target);
     problem.landmarks = snapped.target_vertices;
-    Eigen::Vector3d lo = problem.target_soup.points[0], hi = lo;
-    for (const auto& p : problem.target_soup.points) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-    const double diagonal = (hi - lo).norm();
+    const double diagonal = target_box.diagonal();
     for (int l_v = 0; l_v < num_layout_vertices; ++l_v)
       if (snapped.distances[l_v] > options.far_snap_fraction * diagonal)
         problem.warnings.push_back("layout vertex " + std::to_string(l_v) + " moved " +

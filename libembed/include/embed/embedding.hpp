@@ -79,6 +79,14 @@ public:
   /// Removes the most recently inserted path and its edge splits.
   void undo_last();
 
+  /// Face whose interior the step between neighbouring nodes a and b
+  /// crosses, or kInvalid for a step along an edge.
+  int step_face(int a, int b) const;
+  /// Whether two steps of the path cross one face. Any two such steps
+  /// without a common node cross each other, so a path that does can not be
+  /// materialised; Euclidean shortest paths never do.
+  bool crosses_itself(const VirtualPath& path) const;
+
   /// Position of a virtual node on the current mesh.
   Eigen::Vector3d node_position(int node) const;
 

@@ -26,4 +26,10 @@ struct SnappedLandmarks {
 SnappedLandmarks snap_landmarks(const std::vector<Eigen::Vector3d>& layout_points,
                                 const RefinableMesh& target);
 
+/// Moves and uniformly scales `points` onto the target: first their bounding
+/// box onto the target's, then iterative least-squares fits of scale and
+/// translation to the nearest target vertices. For layouts modelled in
+/// another frame (e.g. a scaled copy of the target).
+std::vector<Eigen::Vector3d> fit_to_target(std::vector<Eigen::Vector3d> points, const RefinableMesh& target);
+
 }  // namespace embed

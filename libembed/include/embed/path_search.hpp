@@ -31,6 +31,7 @@ public:
   long long settled_nodes() const { return settled_; }
 
 private:
+  std::optional<VirtualPath> search(const Embedding& embedding, int l_e, StepWeight* weight);
   struct HeapEntry {
     double f;
     int node;

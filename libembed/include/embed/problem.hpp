@@ -22,6 +22,9 @@ struct ProblemOptions {
   std::string layout_path;
   std::string landmarks_path;  ///< empty: snap layout vertices to nearest target vertices
   OrientationPolicy orientation = OrientationPolicy::Auto;
+  /// Before snapping, move and scale the layout so that its bounding box has
+  /// the target's centre and diagonal (for layouts made in another frame).
+  bool fit_layout_to_target = false;
   /// Auto flips when at least this fraction of the layout's face area
   /// (placed at the landmarks) faces against the target normals.
   double flip_area_fraction = 0.8;
