@@ -1,1 +1,7 @@
+add_executable(embed_app embed.cpp)
+set_target_properties(embed_app PROPERTIES OUTPUT_NAME embed RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(embed_app PRIVATE embed::embed embed::io CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+add_executable(embed_bench embed_bench.cpp)
+set_target_properties(embed_bench PROPERTIES OUTPUT_NAME embed-bench RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(embed_bench PRIVATE embed::embed CLI11::CLI11)

@@ -22,7 +22,8 @@ target_link_libraries(embed PUBLIC Eigen3::Eigen OpenMeshCore PRIVATE CGAL::CGAL
 add_library(embed_io
   src/io/export.cpp
   src/io/atomic_output.cpp
+  src/io/embedding_export.cpp
 )
 add_library(embed::io ALIAS embed_io)
 target_include_directories(embed_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(embed_io PUBLIC Eigen3::Eigen PRIVATE TinyGLTF::TinyGLTF ${VTK_LIBRARIES})
+target_link_libraries(embed_io PUBLIC embed::embed PRIVATE TinyGLTF::TinyGLTF ${VTK_LIBRARIES})

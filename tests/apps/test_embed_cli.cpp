@@ -1,0 +1,155 @@
+// End-to-end tests of the `embed` program: exit codes, outputs, refusals.
+#include "embed/embedding_file.hpp"
+#include "embed/layout.hpp"
+#include "embed/problem.hpp"
+#include "embed/shapes.hpp"
+#include "test_util.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+#include <tiny_gltf.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+using namespace embed;
+using namespace embed::testing;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunResult {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+RunResult run(const std::string& args, const TempDir& dir) {
+  const std::string log = dir.file("log.txt");
+  const int status = std::system((std::string(EMBED_EXE) + " " + args + " > " + log + " 2>&1").c_str());
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+}
+
+const std::string kExample = std::string(LE_SOURCE_DIR) + "/examples/fish/";
+const char* kOutputs[] = {"paths.vtp", "patches.vtp", "embedding.glb", "refined.obj", "embedding.txt", "report.json"};
+
+}  // namespace
+
+TEST_CASE("embed: writes every output for the bundled example", "[apps]") {
+  TempDir dir;
+  const std::string out = dir.file("out");
+  const auto r = run(kExample + "fish_layout.obj " + kExample + "fish.obj --algo kraevoy --out " + out, dir);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  for (const char* name : kOutputs) REQUIRE(fs::file_size(fs::path(out) / name) > 0);
+  // No staging directory is left behind.
+  for (const auto& entry : fs::directory_iterator(dir.path())) REQUIRE(entry.path().filename().string()[0] != '.');
+
+  std::ifstream json_file(fs::path(out) / "report.json");
+  const auto report = nlohmann::json::parse(json_file);
+  REQUIRE(report["algorithm"] == "kraevoy");
+  REQUIRE(report["complete"] == true);
+  double sum = 0;
+  for (const auto& e : report["edges"]) sum += e["length"].get<double>();
+  REQUIRE(report["cost"].get<double>() == Approx(sum).epsilon(1e-12));
+  REQUIRE(report["edges"].size() == report["inputs"]["layout_topology"]["edges"].get<size_t>());
+  REQUIRE(report["patches"]["count"] == report["inputs"]["layout_topology"]["faces"]);
+  REQUIRE(report["patches"]["problems"].empty());
+
+  // The embedding file loads back onto the same inputs with the same cost.
+  ProblemOptions options;
+  options.layout_path = kExample + "fish_layout.obj";
+  options.target_path = kExample + "fish.obj";
+  const Problem problem = load_problem(options);
+  const Embedding loaded = read_embedding((fs::path(out) / "embedding.txt").string(), problem.layout, problem.target);
+  REQUIRE(loaded.is_complete());
+  REQUIRE(loaded.cost() == Approx(report["cost"].get<double>()).epsilon(1e-12));
+
+  // The glTF loads, and its triangle count matches the refined mesh.
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  REQUIRE(loader.LoadBinaryFromFile(&model, &err, &warn, (fs::path(out) / "embedding.glb").string()));
+  REQUIRE(model.meshes.size() == 1);
+  const auto& triangles = model.meshes[0].primitives[0];
+  REQUIRE(model.accessors[triangles.indices].count == 3 * report["refined_target"]["faces"].get<size_t>());
+}
+
+TEST_CASE("embed: usage errors exit with 1", "[apps]") {
+  TempDir dir;
+  REQUIRE(run("", dir).exit_code == 1);
+  REQUIRE(run(kExample + "fish_layout.obj " + kExample + "fish.obj --algo magic", dir).exit_code == 1);
+  REQUIRE(run(kExample + "fish_layout.obj " + kExample + "fish.obj --flip-layout --keep-orientation", dir).exit_code == 1);
+  REQUIRE(run("--layout a.obj b.obj c.obj", dir).exit_code == 1);
+  const auto help = run("--help", dir);
+  REQUIRE(help.exit_code == 0);
+  REQUIRE(help.output.find("Example") != std::string::npos);
+}
+
+TEST_CASE("embed: invalid input exits with 2, names the file and writes nothing", "[apps]") {
+  TempDir dir;
+  const std::string out = dir.file("out");
+  const std::string layout = kExample + "fish_layout.obj";
+  auto refused = [&](const std::string& target, const std::string& fragment, const std::string& extra = "") {
+    const auto r = run(layout + " " + target + " --out " + out + " " + extra, dir);
+    INFO(r.output);
+    REQUIRE(r.exit_code == 2);
+    REQUIRE(r.output.find(fragment) != std::string::npos);
+    REQUIRE_FALSE(fs::exists(out));
+  };
+  SECTION("missing file") { refused(dir.file("nope.obj"), "nope.obj"); }
+  SECTION("empty file") { refused(write_text(dir.file("empty.obj"), ""), "empty.obj"); }
+  SECTION("truncated file") {
+    std::ifstream in(kExample + "fish.obj");
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string half = text.str().substr(0, text.str().size() / 2);
+    // Cut in the middle of the face list: faces refer to vertices that exist,
+    // but the surface now has holes, so it is not closed any more.
+    refused(write_text(dir.file("cut.obj"), half.substr(0, half.rfind('\n'))), "cut.obj");
+  }
+  SECTION("NaN coordinate") {
+    refused(write_text(dir.file("nan.obj"), "v 0 0 0\nv 1 0 0\nv 0 nan 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"),
+            "non-finite");
+  }
+  SECTION("absurd header") { refused(write_text(dir.file("huge.off"), "OFF\n1000000000000 1 0\n0 0 0\n"), "huge.off"); }
+  SECTION("non-manifold") {
+    PolygonSoup s = shapes::icosphere(3);
+    s.faces.push_back(s.faces[0]);
+    refused(write_obj(dir.file("nm.obj"), s), "non-manifold");
+  }
+  SECTION("wrong genus") {
+    const std::string torus = shared_data("github-odedstein-meshes/objects/torus/torus.obj");
+    if (torus.empty()) return;
+    refused(torus, "genus 1");
+  }
+  SECTION("layout/landmark mismatch") {
+    refused(kExample + "fish.obj", "landmarks", "--landmarks " + write_text(dir.file("l.txt"), "1\n2\n3\n"));
+  }
+}
+
+TEST_CASE("embed: a blocked greedy order exits with 3 and reports it", "[apps]") {
+  // Seeded random cube landmarks on which shortest-first blocks (see the
+  // library test of the same situation).
+  TempDir dir;
+  const PolygonSoup sphere = shapes::icosphere(8);
+  const auto landmarks = shapes::random_vertices(8, static_cast<int>(sphere.points.size()), 3);
+  std::string lm;
+  for (int v : landmarks) lm += std::to_string(v) + "\n";
+  const std::string out = dir.file("out");
+  const auto r = run(write_obj(dir.file("cube.obj"), shapes::cube_layout()) + " " +
+                         write_obj(dir.file("sphere.obj"), sphere) + " --landmarks " +
+                         write_text(dir.file("lm.txt"), lm) + " --keep-orientation --out " + out,
+                     dir);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 3);
+  std::ifstream json_file(fs::path(out) / "report.json");
+  const auto report = nlohmann::json::parse(json_file);
+  REQUIRE(report["complete"] == false);
+  REQUIRE_FALSE(report["missing_edges"].empty());
+}
