@@ -45,7 +45,7 @@ Exit codes: 0 ok, 1 usage error, 2 invalid input, 3 no complete embedding
 found (outputs are still written, with "complete": false), 4 internal error.
 
 Example:
-  embed examples/cube/layout.obj examples/cube/sphere.obj --algo kraevoy --out out/cube
+  embed examples/fish/fish_layout.obj examples/fish/fish.obj --algo kraevoy --out out/fish
 )";
 
 nlohmann::ordered_json topology_json(const embed::SurfaceTopology& t) {

@@ -83,9 +83,10 @@ int main(int argc, char** argv) {
   file_case("alexh-cube", alexh + "Cube/cube.obj", alexh + "Cube/cube_layout.obj", "", false);
   file_case("alexh-spot", alexh + "Spot/spot.obj", alexh + "Spot/spot_layout.obj", "", false);
   file_case("alexh-bunny", alexh + "Bunny/bunny.obj", alexh + "Bunny/bunny_layout.obj", "", true);
-  for (const char* m : {"fish", "spot", "penguin"})
+  for (const char* m : {"fish", "spot"})
     file_case(std::string("oded-") + m + "-low", oded + m + "/" + m + "_low_resolution.obj",
               oded + m + "/" + m + "_control_mesh.obj", "", false);
+  file_case("oded-penguin", oded + "penguin/penguin.obj", oded + "penguin/penguin_control_mesh.obj", "", false);
   for (const char* s : {"sphere_f5120_fps_s1", "ellipsoid_f8000_random_s2", "bumpy_f20480_fps_s3",
                         "dumbbell_f20480_fps_s4"})
     for (const char* l : {"cube", "octahedron", "icosahedron"})

@@ -137,6 +137,21 @@ TEST_CASE("validate_layout: refuses inconsistent orientation and accepts polygon
   REQUIRE_THROWS_WITH(validate_layout(cube), Contains("oriented inconsistently"));
 }
 
+TEST_CASE("validate_layout: refuses a layout in two pieces and a non-manifold one", "[validation]") {
+  PolygonSoup two = shapes::tetrahedron_layout();
+  two.source = "layout.obj";
+  for (int i = 0; i < 4; ++i) two.points.push_back(two.points[i] + Eigen::Vector3d(3, 0, 0));
+  for (int f = 0; f < 4; ++f) {
+    auto face = two.faces[f];
+    for (int& v : face) v += 4;
+    two.faces.push_back(face);
+  }
+  REQUIRE_THROWS_WITH(validate_layout(two), Contains("layout.obj") && Contains("2 connected components"));
+  PolygonSoup pinched = shapes::cube_layout();
+  pinched.faces.push_back({0, 3, 5});  // a third face on edge (0, ...) region: non-manifold
+  REQUIRE_THROWS_AS(validate_layout(pinched), InputError);
+}
+
 namespace {
 struct ProblemFiles {
   TempDir dir;
