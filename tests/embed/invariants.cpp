@@ -139,4 +139,49 @@ Regions face_regions(const Embedding& embedding) {
   return result;
 }
 
+bool sectors_share_region(const Embedding& embedding, int l_e) {
+  const RefinableMesh& mesh = embedding.mesh();
+  const LayoutMesh& layout = embedding.layout();
+  // Regions of faces, separated by path edges.
+  std::vector<int> region(mesh.num_faces(), -1);
+  int count = 0;
+  for (int seed = 0; seed < mesh.num_faces(); ++seed) {
+    if (region[seed] >= 0) continue;
+    std::vector<int> stack = {seed};
+    region[seed] = count;
+    while (!stack.empty()) {
+      const int f = stack.back();
+      stack.pop_back();
+      int h = mesh.face_halfedge(f);
+      for (int k = 0; k < 3; ++k, h = mesh.next(h)) {
+        if (embedding.path_on_edge(RefinableMesh::edge_of(h)) >= 0) continue;
+        const int g = mesh.face(RefinableMesh::twin(h));
+        if (g >= 0 && region[g] < 0) {
+          region[g] = count;
+          stack.push_back(g);
+        }
+      }
+    }
+    ++count;
+  }
+  // Faces at a landmark inside the sector: those whose edge opposite the
+  // landmark is an allowed first step.
+  auto sector_regions = [&](OpenMesh::HalfedgeHandle l_h) {
+    std::set<int> out;
+    const int t_s = embedding.landmark(layout.from_vertex_handle(l_h).idx());
+    for (int node : embedding.allowed_ring_nodes(l_h)) {
+      if (VirtualNode::is_vertex(node)) continue;
+      for (int side = 0; side < 2; ++side) {
+        const int h = RefinableMesh::halfedge_of(VirtualNode::index(node), side);
+        if (mesh.face(h) >= 0 && mesh.to_vertex(mesh.next(h)) == t_s) out.insert(region[mesh.face(h)]);
+      }
+    }
+    return out;
+  };
+  const auto l_h = layout.halfedge_handle(layout.edge_handle(l_e), 0);
+  const auto a = sector_regions(l_h);
+  const auto b = sector_regions(layout.opposite_halfedge_handle(l_h));
+  return std::any_of(a.begin(), a.end(), [&](int r) { return b.count(r) > 0; });
+}
+
 }  // namespace embed::testing

@@ -23,4 +23,9 @@ struct Regions {
 };
 Regions face_regions(const Embedding& embedding);
 
+/// Whether the faces next to both landmarks of unembedded l_e, inside the
+/// sectors its path would have to use, lie in one region between the paths
+/// (flood fill over faces). If not, l_e is blocked whatever the path search says.
+bool sectors_share_region(const Embedding& embedding, int l_e);
+
 }  // namespace embed::testing

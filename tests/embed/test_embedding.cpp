@@ -94,7 +94,11 @@ TEST_CASE("embed_greedy: shortest-first blocks an edge where Kraevoy does not", 
   REQUIRE_FALSE(blocked.complete);
   REQUIRE_FALSE(blocked.missing_edges.empty());
   PathSearch search;
-  for (int l_e : blocked.missing_edges) REQUIRE_FALSE(search.shortest_path(naive, l_e));
+  for (int l_e : blocked.missing_edges) {
+    REQUIRE_FALSE(search.shortest_path(naive, l_e));
+    // Independent of the search: the sectors at both ends open into different regions.
+    REQUIRE_FALSE(sectors_share_region(naive, l_e));
+  }
   REQUIRE(check_paths(naive).empty());
   Embedding careful(layout, target, landmarks);
   REQUIRE(embed_greedy(careful, {GreedyAlgorithm::Kraevoy}).complete);
