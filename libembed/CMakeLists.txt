@@ -10,13 +10,14 @@ add_library(embed
   src/path_search.cpp
   src/conflicts.cpp
   src/greedy.cpp
+  src/branch_and_bound.cpp
   src/patches.cpp
   src/embedding_file.cpp
   src/shapes.cpp
 )
 add_library(embed::embed ALIAS embed)
 target_include_directories(embed PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(embed PUBLIC Eigen3::Eigen OpenMeshCore PRIVATE CGAL::CGAL)
+target_link_libraries(embed PUBLIC Eigen3::Eigen OpenMeshCore PRIVATE CGAL::CGAL Threads::Threads)
 
 # Writers for VTK, glTF, OBJ; kept apart so the core does not link VTK.
 add_library(embed_io

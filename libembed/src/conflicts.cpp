@@ -31,22 +31,20 @@ CandidatePaths compute_candidates(const Embedding& embedding, PathSearch& search
   return c;
 }
 
-void update_candidates(const Embedding& embedding, PathSearch& search, CandidatePaths& candidates,
-                       int inserted_l_edge, const std::vector<int>& recompute, StepWeight* weight) {
+std::vector<int> update_candidates(const Embedding& embedding, PathSearch& search, CandidatePaths& candidates,
+                                   int inserted_l_edge, StepWeight* weight) {
   candidates.paths[inserted_l_edge].reset();
   candidates.blocked[inserted_l_edge] = 0;
-  std::vector<char> redo(candidates.paths.size(), 0);
-  for (int l_e : recompute) redo[l_e] = 1;
-  for (size_t l_e = 0; l_e < candidates.paths.size(); ++l_e) {
-    if (embedding.is_embedded(static_cast<int>(l_e))) continue;
+  std::vector<int> recomputed;
+  for (int l_e = 0; l_e < static_cast<int>(candidates.paths.size()); ++l_e) {
     auto& p = candidates.paths[l_e];
-    // Refinement next to a non-conflicting candidate can, rarely, invalidate
-    // one of its steps; such candidates are recomputed too.
-    if (!redo[l_e] && p && embedding.is_valid_path(static_cast<int>(l_e), *p)) continue;
-    if (!redo[l_e] && !p) continue;  // blocked stays blocked: insertions only remove options
-    p = search.shortest_path(embedding, static_cast<int>(l_e), weight);
+    // Embedded edges have no candidate; blocked ones stay blocked.
+    if (!p || embedding.is_valid_path(l_e, *p)) continue;
+    p = search.shortest_path(embedding, l_e, weight);
     candidates.blocked[l_e] = !p;
+    recomputed.push_back(l_e);
   }
+  return recomputed;
 }
 
 int ConflictSet::num_conflicting() const {

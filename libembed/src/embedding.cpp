@@ -164,7 +164,7 @@ bool Embedding::is_valid_path(int l_e, const VirtualPath& path) const {
 void Embedding::insert_path(int l_e, const VirtualPath& path) {
   assert(!is_embedded(l_e));
   if (crosses_itself(path)) throw std::logic_error("insert_path: path crosses itself inside a triangle");
-  records_.push_back({l_e, mesh_.num_splits()});
+  records_.push_back({{l_e, path}, mesh_.num_splits()});
   std::vector<int> vertices;
   vertices.reserve(path.nodes.size());
   for (int node : path.nodes) {
@@ -193,21 +193,29 @@ void Embedding::insert_path(int l_e, const VirtualPath& path) {
   sequence_.push_back(l_e);
 }
 
+std::vector<Embedding::Insertion> Embedding::insertions() const {
+  std::vector<Insertion> out;
+  out.reserve(records_.size());
+  for (const auto& r : records_) out.push_back(r.insertion);
+  return out;
+}
+
 void Embedding::undo_last() {
   assert(!records_.empty());
-  const InsertionRecord r = records_.back();
+  const int l_e = records_.back().insertion.l_edge;
+  const int splits_before = records_.back().splits_before;
   records_.pop_back();
   sequence_.pop_back();
-  auto& p = paths_[r.l_edge];
+  auto& p = paths_[l_e];
   for (size_t i = 0; i + 1 < p.size(); ++i)
     t_edge_path_[RefinableMesh::edge_of(mesh_.find_halfedge(p[i], p[i + 1]))] = kNone;
   for (size_t i = 1; i + 1 < p.size(); ++i) t_vertex_path_[p[i]] = kNone;
   p.clear();
-  lengths_[r.l_edge] = 0;
+  lengths_[l_e] = 0;
   // Re-summed in insertion order so that undo restores the cost bit for bit.
   cost_ = 0;
   for (int l : sequence_) cost_ += lengths_[l];
-  while (mesh_.num_splits() > r.splits_before) mesh_.undo_split();
+  while (mesh_.num_splits() > splits_before) mesh_.undo_split();
   t_vertex_landmark_.resize(mesh_.num_vertices());
   t_vertex_path_.resize(mesh_.num_vertices());
   t_edge_path_.resize(mesh_.num_edges());

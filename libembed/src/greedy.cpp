@@ -242,7 +242,12 @@ GreedyResult embed_greedy(Embedding& embedding, const GreedyOptions& options) {
     return key;
   };
 
+  bool timed_out = false;
   while (embedding.num_embedded() < n) {
+    if (std::chrono::duration<double>(Clock::now() - t0).count() > options.time_limit_s) {
+      timed_out = true;
+      break;
+    }
     // Candidates in preference order; ties broken by edge index for determinism.
     std::vector<int> order;
     for (int l_e = 0; l_e < n; ++l_e)
@@ -268,7 +273,6 @@ GreedyResult embed_greedy(Embedding& embedding, const GreedyOptions& options) {
         if (!closes_cycle(l_e)) preferred.push_back(l_e);
     if (preferred.empty()) preferred = order;
 
-    const ConflictSet conflicts = find_conflicts(embedding, candidates);
     int chosen = -1;
     if (algo == GreedyAlgorithm::Kraevoy) {
       // Try candidates in order; keep the first whose insertion leaves every
@@ -276,7 +280,7 @@ GreedyResult embed_greedy(Embedding& embedding, const GreedyOptions& options) {
       for (int l_e : preferred) {
         CandidatePaths trial = candidates;
         embedding.insert_path(l_e, *trial.paths[l_e]);
-        update_candidates(embedding, search, trial, l_e, conflicts.partners[l_e], weight);
+        update_candidates(embedding, search, trial, l_e, weight);
         if (!trial.any_blocked()) {
           chosen = l_e;
           candidates = std::move(trial);
@@ -287,12 +291,12 @@ GreedyResult embed_greedy(Embedding& embedding, const GreedyOptions& options) {
       if (chosen < 0) {
         chosen = preferred.front();
         embedding.insert_path(chosen, *candidates.paths[chosen]);
-        update_candidates(embedding, search, candidates, chosen, conflicts.partners[chosen], weight);
+        update_candidates(embedding, search, candidates, chosen, weight);
       }
     } else {
       chosen = preferred.front();
       embedding.insert_path(chosen, *candidates.paths[chosen]);
-      update_candidates(embedding, search, candidates, chosen, conflicts.partners[chosen], weight);
+      update_candidates(embedding, search, candidates, chosen, weight);
     }
     auto [a, b] = endpoints(chosen);
     if (components.unite(a, b)) --num_components;
@@ -300,6 +304,7 @@ GreedyResult embed_greedy(Embedding& embedding, const GreedyOptions& options) {
 
   GreedyResult result;
   result.complete = embedding.is_complete();
+  result.timed_out = timed_out;
   result.cost = embedding.cost();
   result.sequence = embedding.insertion_sequence();
   for (int l_e = 0; l_e < n; ++l_e)

@@ -25,12 +25,14 @@ struct CandidatePaths {
 CandidatePaths compute_candidates(const Embedding& embedding, PathSearch& search,
                                   StepWeight* weight = nullptr);
 
-/// After inserting a path, recomputes the candidates that conflicted with it
-/// (`recompute`) and those that the insertion made invalid; keeps the rest.
-/// Clears the candidate of the inserted edge.
-void update_candidates(const Embedding& embedding, PathSearch& search, CandidatePaths& candidates,
-                       int inserted_l_edge, const std::vector<int>& recompute,
-                       StepWeight* weight = nullptr);
+/// After inserting a path, recomputes the candidates that the insertion made
+/// invalid: those that conflicted with it (Fig. 9) and, rarely, ones whose
+/// steps the refinement changed. A candidate that is still valid is still a
+/// shortest valid path, since an insertion only removes options (up to the
+/// new midpoints of the refinement; Sec. 4.6 keeps such candidates as well).
+/// Clears the inserted edge's candidate. Returns the edges recomputed.
+std::vector<int> update_candidates(const Embedding& embedding, PathSearch& search, CandidatePaths& candidates,
+                                   int inserted_l_edge, StepWeight* weight = nullptr);
 
 enum class ConflictKind { Intersection, SectorOrder, CyclicOrder };
 

@@ -56,6 +56,15 @@ public:
   /// Layout edges in insertion order.
   const std::vector<int>& insertion_sequence() const { return sequence_; }
 
+  /// A layout edge and the virtual path it was inserted with. Replaying a
+  /// list of insertions, in order, on a fresh embedding of the same target
+  /// reproduces this embedding exactly.
+  struct Insertion {
+    int l_edge;
+    VirtualPath path;
+  };
+  std::vector<Insertion> insertions() const;
+
   /// Nodes next to landmark(from(l_h)) through which a path of the layout
   /// halfedge l_h may leave it without violating the cyclic order (all ring
   /// nodes when no incident edge is embedded). Blocked nodes are included;
@@ -92,7 +101,7 @@ public:
 
 private:
   struct InsertionRecord {
-    int l_edge;
+    Insertion insertion;
     int splits_before;
   };
   const LayoutMesh* layout_;

@@ -9,6 +9,7 @@
 //    "extremal" landmarks (large mean geodesic distance to the others) first.
 #include "embed/embedding.hpp"
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,8 @@ struct GreedyOptions {
   double repulsion_radius = 0.25;
   /// Praun: step length factor right at a foreign landmark is 1 + strength.
   double repulsion_strength = 1.0;
+  /// Stop (incomplete) once this much time has passed.
+  double time_limit_s = std::numeric_limits<double>::infinity();
 };
 
 struct GreedyResult {
@@ -33,6 +36,7 @@ struct GreedyResult {
   double cost = 0;                 ///< total path length of what was embedded
   std::vector<int> sequence;       ///< layout edges in insertion order
   std::vector<int> missing_edges;  ///< layout edges left unembedded
+  bool timed_out = false;
   double seconds = 0;
   long long settled_nodes = 0;     ///< A* work
 };

@@ -1,0 +1,452 @@
+#include "embed/branch_and_bound.hpp"
+
+#include "embed/conflicts.hpp"
+#include "embed/path_search.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <cstring>
+#include <optional>
+#include <queue>
+#include <set>
+#include <thread>
+#include <unordered_set>
+
+namespace embed {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+/// A node of the search tree (Sec. 4.6): the edge inserted on top of the
+/// parent's embedding with the path it got there, and the candidate paths
+/// that this insertion made necessary to recompute. The embedding of a state
+/// is never stored; workers reach it by undoing and redoing insertions.
+struct SearchState {
+  int parent = -1;
+  int l_edge = -1;
+  int depth = 0;
+  VirtualPath path;
+  std::vector<std::pair<int, std::optional<VirtualPath>>> candidate_updates;
+  double lower_bound = 0;
+  double priority = 0;
+  std::uint64_t hash = 0;
+  int live_children = 0;  ///< children queued or not yet released
+  bool expanded = false;
+  bool released = false;
+};
+
+struct Solution {
+  double cost;
+  std::vector<Embedding::Insertion> insertions;
+};
+
+struct Expansion {
+  std::vector<SearchState> children;
+  std::vector<Solution> solutions;
+  long long duplicates = 0;
+};
+
+std::uint64_t mix(std::uint64_t x) {
+  x ^= x >> 33;
+  x *= 0xff51afd7ed558ccdULL;
+  x ^= x >> 33;
+  x *= 0xc4ceb9fe1a85ec53ULL;
+  x ^= x >> 33;
+  return x;
+}
+
+/// Hash of one embedded edge: its index and the positions along its path
+/// (Sec. 4.4.1). The embedding's hash is the sum over edges, so it can be
+/// updated per insertion and does not depend on the insertion order. The
+/// positions of a virtual path's nodes are those its vertices get when it is
+/// inserted, so the hash is known before insertion.
+std::uint64_t edge_hash(const Embedding& embedding, int l_e, const VirtualPath& path) {
+  std::uint64_t h = mix(static_cast<std::uint64_t>(l_e) + 0x9e3779b97f4a7c15ULL);
+  for (int node : path.nodes) {
+    const Eigen::Vector3d p = embedding.node_position(node);
+    for (int k = 0; k < 3; ++k) {
+      std::uint64_t bits;
+      static_assert(sizeof(bits) == sizeof(double));
+      std::memcpy(&bits, &p[k], sizeof(bits));
+      h = mix(h ^ bits);
+    }
+  }
+  return h;
+}
+
+/// One thread's working embedding, moved between states by undo and redo.
+class Worker {
+public:
+  Worker(const Embedding& empty, const std::vector<SearchState>& states) : embedding_(empty), states_(&states) {}
+
+  Embedding& embedding() { return embedding_; }
+  PathSearch& search() { return search_; }
+
+  void move_to(int target) {
+    const auto& s = *states_;
+    int a = at_, b = target;
+    std::vector<int> redo;
+    while (s[a].depth > s[b].depth) {
+      embedding_.undo_last();
+      a = s[a].parent;
+    }
+    while (s[b].depth > s[a].depth) {
+      redo.push_back(b);
+      b = s[b].parent;
+    }
+    while (a != b) {
+      embedding_.undo_last();
+      a = s[a].parent;
+      redo.push_back(b);
+      b = s[b].parent;
+    }
+    for (auto it = redo.rbegin(); it != redo.rend(); ++it) embedding_.insert_path(s[*it].l_edge, s[*it].path);
+    at_ = target;
+  }
+
+  /// Candidates of the current state: nearest cached update on the way to the root.
+  CandidatePaths candidates() const {
+    const auto& s = *states_;
+    const int n = embedding_.num_layout_edges();
+    CandidatePaths c;
+    c.paths.resize(n);
+    c.blocked.assign(n, 0);
+    std::vector<char> found(n, 0);
+    for (int x = at_; x != -1; x = s[x].parent)
+      for (const auto& [l_e, path] : s[x].candidate_updates)
+        if (!found[l_e] && !embedding_.is_embedded(l_e)) {
+          found[l_e] = 1;
+          c.paths[l_e] = path;
+          c.blocked[l_e] = !path;
+        }
+    return c;
+  }
+
+private:
+  Embedding embedding_;
+  PathSearch search_;
+  const std::vector<SearchState>* states_;
+  int at_ = 0;
+};
+
+class BranchAndBound {
+public:
+  BranchAndBound(Embedding& embedding, const BranchAndBoundSettings& settings)
+      : embedding_(embedding), settings_(settings), t0_(Clock::now()) {}
+
+  BranchAndBoundResult run();
+
+private:
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+  double remaining() const { return settings_.time_limit_s - elapsed(); }
+  void run_greedy();
+  void make_root(Worker& worker);
+  Expansion expand(Worker& worker, int state_id) const;
+  void add_child(Worker& worker, int parent, int l_e, const CandidatePaths& parent_candidates,
+                 Expansion& out) const;
+  std::optional<Solution> complete_with_candidates(Worker& worker, CandidatePaths candidates) const;
+  void offer(Solution solution, const std::string& from);
+  void push(SearchState state);
+  void release(int id);
+  double global_lower_bound() const;
+  void note_bounds();
+  BranchAndBoundProgress progress() const;
+
+  Embedding& embedding_;
+  const BranchAndBoundSettings& settings_;
+  const Clock::time_point t0_;
+  BranchAndBoundResult result_;
+
+  std::vector<SearchState> states_;
+  struct QueueEntry {
+    double priority, lower_bound;
+    int id;
+    bool operator>(const QueueEntry& o) const {
+      if (priority != o.priority) return priority > o.priority;
+      if (lower_bound != o.lower_bound) return lower_bound > o.lower_bound;
+      return id > o.id;
+    }
+  };
+  std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<>> queue_;
+  std::multiset<double> queued_lower_bounds_;
+  std::unordered_set<std::uint64_t> seen_;
+  double pruned_lower_bound_ = kInfinity;  ///< least lower bound of states pruned by the gap
+  double upper_bound_ = kInfinity;
+  std::vector<Embedding::Insertion> incumbent_;
+  std::size_t live_states_ = 0;
+  double last_event_ub_ = kInfinity, last_event_lb_ = -1;
+};
+
+void BranchAndBound::run_greedy() {
+  const auto t = Clock::now();
+  for (auto algo : {GreedyAlgorithm::ShortestFirst, GreedyAlgorithm::Praun, GreedyAlgorithm::Kraevoy,
+                    GreedyAlgorithm::Schreiner}) {
+    if (remaining() <= 0) break;
+    Embedding trial = embedding_;
+    GreedyOptions options;
+    options.algorithm = algo;
+    options.time_limit_s = remaining();
+    const GreedyResult r = embed_greedy(trial, options);
+    if (!r.complete) continue;
+    result_.greedy_costs.push_back({to_string(algo), r.cost});
+    offer({r.cost, trial.insertions()}, to_string(algo));
+  }
+  result_.greedy_seconds = std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+void BranchAndBound::offer(Solution solution, const std::string& from) {
+  if (!(solution.cost < upper_bound_)) return;
+  upper_bound_ = solution.cost;
+  incumbent_ = std::move(solution.insertions);
+  result_.best_from = from;
+  result_.time_to_best_s = elapsed();
+}
+
+std::optional<Solution> BranchAndBound::complete_with_candidates(Worker& worker, CandidatePaths candidates) const {
+  // No conflicts: every remaining candidate can be inserted as it is, in any
+  // order (Sec. 4.4.2). Refinement can, rarely, invalidate a candidate's
+  // steps; such a candidate is traced again.
+  Embedding& e = worker.embedding();
+  int inserted = 0;
+  std::optional<Solution> solution;
+  bool ok = true;
+  for (int l_e = 0; l_e < e.num_layout_edges() && ok; ++l_e) {
+    if (e.is_embedded(l_e)) continue;
+    auto& p = candidates.paths[l_e];
+    if (!p || !e.is_valid_path(l_e, *p)) p = worker.search().shortest_path(e, l_e);
+    if (!p) {
+      ok = false;
+      break;
+    }
+    e.insert_path(l_e, *p);
+    ++inserted;
+  }
+  if (ok) solution = Solution{e.cost(), e.insertions()};
+  for (int k = 0; k < inserted; ++k) e.undo_last();
+  return solution;
+}
+
+void BranchAndBound::add_child(Worker& worker, int parent, int l_e, const CandidatePaths& parent_candidates,
+                               Expansion& out) const {
+  Embedding& e = worker.embedding();
+  const VirtualPath& path = *parent_candidates.paths[l_e];
+  // Known embeddings are skipped before any search; the set is only written
+  // between parallel phases.
+  const std::uint64_t hash = states_[parent].hash + edge_hash(e, l_e, path);
+  if (settings_.hashing && seen_.count(hash)) {
+    ++out.duplicates;
+    return;
+  }
+  e.insert_path(l_e, path);
+  CandidatePaths candidates = parent_candidates;
+  const std::vector<int> recomputed = update_candidates(e, worker.search(), candidates, l_e);
+  if (!candidates.any_blocked()) {
+    SearchState child;
+    child.parent = parent;
+    child.l_edge = l_e;
+    child.depth = states_[parent].depth + 1;
+    child.path = path;
+    child.hash = hash;
+    child.lower_bound = e.cost() + (settings_.lower_bound == LowerBoundKind::EmbeddedPlusCandidates
+                                        ? candidates.total_length()
+                                        : 0.0);
+    const int remaining = e.num_layout_edges() - e.num_embedded();
+    const int conflicting = find_conflicts(e, candidates).num_conflicting();
+    if (remaining == 0 || (settings_.delay_nonconflicting && conflicting == 0)) {
+      if (auto s = complete_with_candidates(worker, candidates)) out.solutions.push_back(std::move(*s));
+    } else {
+      const int branching = settings_.delay_nonconflicting ? conflicting : remaining;
+      child.priority = settings_.priority == SearchPriority::ConflictsTimesLowerBound
+                           ? branching * child.lower_bound
+                           : child.lower_bound;
+      for (int r : recomputed) child.candidate_updates.push_back({r, candidates.paths[r]});
+      out.children.push_back(std::move(child));
+    }
+  }
+  e.undo_last();
+}
+
+Expansion BranchAndBound::expand(Worker& worker, int state_id) const {
+  Expansion out;
+  worker.move_to(state_id);
+  const CandidatePaths candidates = worker.candidates();
+  const ConflictSet conflicts = find_conflicts(worker.embedding(), candidates);
+  for (int l_e = 0; l_e < worker.embedding().num_layout_edges(); ++l_e) {
+    if (worker.embedding().is_embedded(l_e) || !candidates.paths[l_e]) continue;
+    if (settings_.delay_nonconflicting && !conflicts.is_conflicting[l_e]) continue;
+    add_child(worker, state_id, l_e, candidates, out);
+  }
+  return out;
+}
+
+void BranchAndBound::make_root(Worker& worker) {
+  SearchState root;
+  const CandidatePaths candidates = compute_candidates(worker.embedding(), worker.search());
+  for (int l_e = 0; l_e < worker.embedding().num_layout_edges(); ++l_e)
+    root.candidate_updates.push_back({l_e, candidates.paths[l_e]});
+  root.lower_bound =
+      settings_.lower_bound == LowerBoundKind::EmbeddedPlusCandidates ? candidates.total_length() : 0.0;
+  states_.push_back(std::move(root));
+  if (candidates.any_blocked()) return;  // some edge has no path at all: no embedding exists
+  const int conflicting = find_conflicts(worker.embedding(), candidates).num_conflicting();
+  if (settings_.delay_nonconflicting && conflicting == 0) {
+    if (auto s = complete_with_candidates(worker, candidates)) offer(std::move(*s), "branch-and-bound");
+    return;
+  }
+  states_[0].priority = settings_.priority == SearchPriority::ConflictsTimesLowerBound
+                            ? conflicting * states_[0].lower_bound
+                            : states_[0].lower_bound;
+  seen_.insert(0);
+  queue_.push({states_[0].priority, states_[0].lower_bound, 0});
+  queued_lower_bounds_.insert(states_[0].lower_bound);
+  live_states_ = 1;
+}
+
+void BranchAndBound::push(SearchState state) {
+  if (settings_.hashing && !seen_.insert(state.hash).second) {
+    ++result_.duplicates_skipped;
+    return;
+  }
+  if (state.lower_bound >= (1 - settings_.gap) * upper_bound_) {
+    if (state.lower_bound < upper_bound_) pruned_lower_bound_ = std::min(pruned_lower_bound_, state.lower_bound);
+    return;
+  }
+  const int id = static_cast<int>(states_.size());
+  ++states_[state.parent].live_children;
+  queue_.push({state.priority, state.lower_bound, id});
+  queued_lower_bounds_.insert(state.lower_bound);
+  states_.push_back(std::move(state));
+  ++result_.states_created;
+  ++live_states_;
+  result_.peak_queue = std::max(result_.peak_queue, queue_.size());
+  result_.peak_live_states = std::max(result_.peak_live_states, live_states_);
+}
+
+void BranchAndBound::release(int id) {
+  // A state whose subtree has nothing left to explore gives its caches back;
+  // parent, edge and depth stay so workers can still undo through it.
+  while (id >= 0 && states_[id].expanded && states_[id].live_children == 0 && !states_[id].released) {
+    SearchState& s = states_[id];
+    s.released = true;
+    VirtualPath().nodes.swap(s.path.nodes);
+    std::vector<std::pair<int, std::optional<VirtualPath>>>().swap(s.candidate_updates);
+    --live_states_;
+    id = s.parent;
+    if (id >= 0) --states_[id].live_children;
+  }
+}
+
+double BranchAndBound::global_lower_bound() const {
+  double lb = std::min(upper_bound_, pruned_lower_bound_);
+  if (!queued_lower_bounds_.empty()) lb = std::min(lb, *queued_lower_bounds_.begin());
+  return lb;
+}
+
+void BranchAndBound::note_bounds() {
+  const double lb = global_lower_bound();
+  if (upper_bound_ != last_event_ub_ || lb > last_event_lb_) {
+    result_.events.push_back({elapsed(), upper_bound_, lb});
+    last_event_ub_ = upper_bound_;
+    last_event_lb_ = lb;
+  }
+}
+
+BranchAndBoundProgress BranchAndBound::progress() const {
+  BranchAndBoundProgress p;
+  p.elapsed_s = elapsed();
+  p.upper_bound = upper_bound_;
+  p.lower_bound = global_lower_bound();
+  p.gap = upper_bound_ < kInfinity && upper_bound_ > 0 ? (upper_bound_ - p.lower_bound) / upper_bound_ : 1.0;
+  p.nodes = result_.nodes;
+  p.queue_size = queue_.size();
+  p.nodes_per_second = p.elapsed_s > 0 ? result_.nodes / p.elapsed_s : 0;
+  return p;
+}
+
+BranchAndBoundResult BranchAndBound::run() {
+  const int threads =
+      settings_.threads > 0 ? settings_.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  result_.threads = threads;
+  if (settings_.greedy_init) run_greedy();
+  note_bounds();
+
+  std::vector<Worker> workers;
+  workers.reserve(threads);
+  for (int t = 0; t < threads; ++t) workers.emplace_back(embedding_, states_);
+  make_root(workers[0]);
+  note_bounds();
+
+  double last_progress = elapsed();
+  std::vector<int> batch;
+  std::vector<Expansion> expansions;
+  while (!queue_.empty()) {
+    if (remaining() <= 0) {
+      result_.timed_out = true;
+      break;
+    }
+    if (upper_bound_ < kInfinity && (upper_bound_ - global_lower_bound()) <= settings_.gap * upper_bound_) break;
+    // Take one state per thread; states the incumbent has overtaken are pruned.
+    batch.clear();
+    while (!queue_.empty() && static_cast<int>(batch.size()) < threads) {
+      const QueueEntry top = queue_.top();
+      queue_.pop();
+      queued_lower_bounds_.erase(queued_lower_bounds_.find(top.lower_bound));
+      SearchState& s = states_[top.id];
+      s.expanded = true;
+      if (s.lower_bound >= (1 - settings_.gap) * upper_bound_) {
+        if (s.lower_bound < upper_bound_) pruned_lower_bound_ = std::min(pruned_lower_bound_, s.lower_bound);
+        release(top.id);
+        continue;
+      }
+      batch.push_back(top.id);
+    }
+    if (batch.empty()) continue;
+    // Expand in parallel; merge in batch order so results do not depend on timing.
+    expansions.assign(batch.size(), {});
+    std::vector<std::thread> pool;
+    for (size_t i = 1; i < batch.size(); ++i)
+      pool.emplace_back([&, i] { expansions[i] = expand(workers[i], batch[i]); });
+    expansions[0] = expand(workers[0], batch[0]);
+    for (auto& t : pool) t.join();
+    result_.nodes += static_cast<long long>(batch.size());
+    for (size_t i = 0; i < batch.size(); ++i) {
+      result_.duplicates_skipped += expansions[i].duplicates;
+      for (auto& s : expansions[i].solutions) offer(std::move(s), "branch-and-bound");
+      for (auto& c : expansions[i].children) push(std::move(c));
+      release(batch[i]);
+    }
+    note_bounds();
+    if (settings_.progress && elapsed() - last_progress >= settings_.progress_interval_s) {
+      settings_.progress(progress());
+      last_progress = elapsed();
+    }
+  }
+
+  result_.seconds = elapsed();
+  result_.complete = upper_bound_ < kInfinity;
+  result_.cost = upper_bound_;
+  // An empty queue means every state was explored or pruned: the bound is
+  // then the least lower bound among the pruned ones (or the optimum itself).
+  result_.lower_bound = result_.complete ? global_lower_bound() : (queue_.empty() ? kInfinity : global_lower_bound());
+  result_.gap = result_.complete && upper_bound_ > 0 ? (upper_bound_ - result_.lower_bound) / upper_bound_ : 1.0;
+  result_.proven = result_.complete && result_.gap <= settings_.gap + 1e-12;
+  note_bounds();
+  if (settings_.progress) settings_.progress(progress());
+
+  for (const auto& insertion : incumbent_) {
+    embedding_.insert_path(insertion.l_edge, insertion.path);
+    result_.sequence.push_back(insertion.l_edge);
+  }
+  return result_;
+}
+
+}  // namespace
+
+BranchAndBoundResult branch_and_bound(Embedding& embedding, const BranchAndBoundSettings& settings) {
+  return BranchAndBound(embedding, settings).run();
+}
+
+}  // namespace embed
