@@ -1,6 +1,7 @@
 #include "embed/embedding_file.hpp"
 
 #include "embed/errors.hpp"
+#include "text.hpp"
 
 #include <fstream>
 #include <sstream>
@@ -39,6 +40,7 @@ void write_embedding(const std::string& path, const Embedding& embedding) {
 }
 
 Embedding read_embedding(const std::string& path, const LayoutMesh& layout, const RefinableMesh& target) {
+  detail::require_regular_file(path);
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open embedding file");
   int line_no = 0;
@@ -100,7 +102,7 @@ Embedding read_embedding(const std::string& path, const LayoutMesh& layout, cons
           throw fail("path vertex missing or out of range");
       paths.push_back({l_e, std::move(vertices)});
     } else {
-      throw fail("unknown record '" + word + "'");
+      throw fail("unknown record " + detail::excerpt(word));
     }
   }
 

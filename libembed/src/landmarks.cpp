@@ -2,6 +2,7 @@
 
 #include "embed/errors.hpp"
 #include "embed/refinable_mesh.hpp"
+#include "text.hpp"
 
 #include <CGAL/Orthogonal_incremental_neighbor_search.h>
 #include <CGAL/Search_traits_3.h>
@@ -21,19 +22,32 @@ namespace embed {
 
 std::vector<int> read_landmark_file(const std::string& path, int num_layout_vertices,
                                     int num_target_vertices) {
+  detail::require_regular_file(path);
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open landmark file");
   std::vector<int> ids;
   std::string line;
   int line_no = 0;
+  auto fail = [&](const std::string& problem) {
+    throw InputError(path + ": line " + std::to_string(line_no) + ": " + problem);
+  };
   while (std::getline(in, line)) {
     ++line_no;
+    // Everything after '#' is a comment.
+    line = line.substr(0, line.find('#'));
     std::istringstream tokens(line);
-    std::string first;
-    if (!(tokens >> first) || first[0] == '#') continue;
-    std::string id_text = first;
-    if (first == "lk" && !(tokens >> id_text))
-      throw InputError(path + ": line " + std::to_string(line_no) + ": 'lk' without a vertex index");
+    std::vector<std::string> words;
+    for (std::string w; tokens >> w;) words.push_back(w);
+    if (words.empty()) continue;
+    size_t first = 0;
+    if (words[0] == "lk") {
+      if (words.size() != 2) fail("expected 'lk id'");
+      first = 1;
+    } else if (words.size() != 1 && words.size() != 4) {
+      fail("expected 'id', 'id x y z' or 'lk id', found " + std::to_string(words.size()) + " fields");
+    }
+    // The coordinates of 'id x y z' are informative only and not read.
+    const std::string& id_text = words[first];
     long long id = 0;
     size_t used = 0;
     try {
@@ -41,19 +55,10 @@ std::vector<int> read_landmark_file(const std::string& path, int num_layout_vert
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != id_text.size())
-      throw InputError(path + ": line " + std::to_string(line_no) + ": '" + id_text +
-                       "' is not a vertex index");
-    double coordinate;
-    int coordinates = 0;
-    while (tokens >> coordinate) ++coordinates;
-    if (!tokens.eof() || (coordinates != 0 && coordinates != 3))
-      throw InputError(path + ": line " + std::to_string(line_no) +
-                       ": expected 'id', 'id x y z' or 'lk id'");
+    if (used != id_text.size()) fail(detail::excerpt(id_text) + " is not a vertex index");
     if (id < 0 || id >= num_target_vertices)
-      throw InputError(path + ": line " + std::to_string(line_no) + ": vertex index " +
-                       std::to_string(id) + " out of range (target has " +
-                       std::to_string(num_target_vertices) + " vertices)");
+      fail("vertex index " + std::to_string(id) + " out of range (target has " +
+           std::to_string(num_target_vertices) + " vertices)");
     ids.push_back(static_cast<int>(id));
   }
   if (static_cast<int>(ids.size()) != num_layout_vertices)

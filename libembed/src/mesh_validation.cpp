@@ -3,6 +3,7 @@
 #include "embed/errors.hpp"
 #include "embed/polygon_soup.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -40,12 +41,34 @@ SurfaceTopology check_surface(const PolygonSoup& soup, const std::string& what) 
   const int nv = static_cast<int>(soup.points.size());
   const int nf = static_cast<int>(soup.faces.size());
   if (nv == 0 || nf == 0) refuse(soup, what, "contains no faces");
-  for (int v = 0; v < nv; ++v)
+  for (int v = 0; v < nv; ++v) {
     if (!soup.points[v].allFinite())
       refuse(soup, what, "vertex " + std::to_string(v) + " has a non-finite coordinate");
+    // Beyond this, squared lengths overflow and areas cannot be judged.
+    if (soup.points[v].cwiseAbs().maxCoeff() > 1e100)
+      refuse(soup, what, "vertex " + std::to_string(v) + " has a coordinate larger than 1e100 in magnitude");
+  }
 
-  // Directed edge -> face. A second face on the same directed edge means a
-  // flipped neighbour or a third face at that edge.
+  // Undirected edge use first: a third face on an edge is non-manifold,
+  // whatever the orientations of the faces.
+  {
+    std::unordered_map<std::uint64_t, int> uses;
+    uses.reserve(static_cast<size_t>(nf) * 4);
+    for (int f = 0; f < nf; ++f) {
+      const auto& face = soup.faces[f];
+      const int n = static_cast<int>(face.size());
+      for (int k = 0; k < n; ++k) {
+        const int a = face[k], b = face[(k + 1) % n];
+        if (a < 0 || a >= nv || b < 0 || b >= nv) continue;  // reported below
+        if (++uses[key(std::min(a, b), std::max(a, b))] == 3)
+          refuse(soup, what, "non-manifold edge (" + std::to_string(std::min(a, b)) + ", " +
+                                 std::to_string(std::max(a, b)) + "): used by three or more faces (e.g. face " +
+                                 std::to_string(f) + ")");
+      }
+    }
+  }
+  // Directed edge -> face. A second face on the same directed edge now means
+  // a flipped neighbour.
   std::unordered_map<std::uint64_t, int> face_of_directed;
   face_of_directed.reserve(static_cast<size_t>(nf) * 4);
   std::vector<int> valence(nv, 0);
@@ -66,15 +89,9 @@ SurfaceTopology check_surface(const PolygonSoup& soup, const std::string& what) 
       const int a = face[k], b = face[(k + 1) % n];
       auto [it, inserted] = face_of_directed.emplace(key(a, b), f);
       if (!inserted) {
-        const int g = it->second;
-        const bool third = face_of_directed.count(key(b, a)) > 0;
         std::ostringstream msg;
-        if (third)
-          msg << "non-manifold edge (" << a << ", " << b << "): used by three or more faces (e.g. "
-              << g << " and " << f << ")";
-        else
-          msg << "faces " << g << " and " << f << " are oriented inconsistently across edge (" << a
-              << ", " << b << ") (or the surface is non-orientable)";
+        msg << "faces " << it->second << " and " << f << " are oriented inconsistently across edge (" << a
+            << ", " << b << ") (or the surface is non-orientable)";
         refuse(soup, what, msg.str());
       }
     }
@@ -192,15 +209,17 @@ SurfaceTopology validate_target(const PolygonSoup& soup) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  const double diag2 = (hi - lo).squaredNorm();
-  if (!(diag2 > 0)) refuse(soup, "target", "all vertices coincide");
+  // Judge areas in coordinates scaled to a unit bounding box, so that the
+  // test does not depend on the model's units (nor under- or overflow).
+  const double extent = (hi - lo).maxCoeff();
+  if (!(extent > 0)) refuse(soup, "target", "all vertices coincide");
+  const Eigen::Vector3d center = 0.5 * (lo + hi);
+  auto unit = [&](int v) -> Eigen::Vector3d { return (soup.points[v] - center) / extent; };
   double volume6 = 0;
   for (size_t f = 0; f < soup.faces.size(); ++f) {
-    const auto& a = soup.points[soup.faces[f][0]];
-    const auto& b = soup.points[soup.faces[f][1]];
-    const auto& c = soup.points[soup.faces[f][2]];
-    // Relative threshold: exact zeros and areas lost in rounding alike.
-    if ((b - a).cross(c - a).norm() <= 1e-14 * diag2)
+    const Eigen::Vector3d a = unit(soup.faces[f][0]), b = unit(soup.faces[f][1]), c = unit(soup.faces[f][2]);
+    // Exact zeros and areas lost in rounding alike.
+    if ((b - a).cross(c - a).norm() <= 1e-14)
       refuse(soup, "target", "face " + std::to_string(f) + " is degenerate (zero area)");
     volume6 += a.dot(b.cross(c));
   }

@@ -7,6 +7,8 @@
 // reserved: a header cannot make us allocate more than the file could hold.
 #include "embed/polygon_soup.hpp"
 
+#include "text.hpp"
+
 #include "embed/errors.hpp"
 
 #include <algorithm>
@@ -30,6 +32,7 @@ namespace embed {
 namespace {
 
 namespace fs = std::filesystem;
+using detail::excerpt;
 using u64 = std::uint64_t;
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
@@ -41,18 +44,6 @@ using u64 = std::uint64_t;
 }
 
 /// A token for an error message: quoted, shortened, non-printables replaced.
-std::string excerpt(std::string_view token) {
-  if (token.empty()) return "end of file";
-  const std::size_t shown = std::min<std::size_t>(token.size(), 40);
-  std::string s = "'";
-  for (std::size_t i = 0; i < shown; ++i) {
-    const auto c = static_cast<unsigned char>(token[i]);
-    s += (c >= 0x20 && c < 0x7f) ? static_cast<char>(c) : '?';
-  }
-  if (token.size() > shown) s += "...";
-  return s + "'";
-}
-
 bool iequals(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i)
@@ -830,13 +821,8 @@ void read_stl(const std::string& path, const std::string& data, PolygonSoup& sou
 // ---------------------------------------------------------------------------
 
 std::string read_file(const std::string& path) {
+  detail::require_regular_file(path);
   std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (st.type() == fs::file_type::not_found) fail(path, "cannot open file (no such file)");
-  if (ec) fail(path, "cannot open file (" + ec.message() + ")");
-  if (st.type() == fs::file_type::directory) fail(path, "is a directory, not a mesh file");
-  // FIFOs and devices could block or never end.
-  if (st.type() != fs::file_type::regular) fail(path, "is not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open file for reading");
   const std::uintmax_t size = fs::file_size(path, ec);
@@ -851,6 +837,7 @@ std::string read_file(const std::string& path) {
 }  // namespace
 
 PolygonSoup read_polygon_soup(const std::string& path) {
+  const std::string data = read_file(path);
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   void (*reader)(const std::string&, const std::string&, PolygonSoup&) = nullptr;
@@ -861,7 +848,6 @@ PolygonSoup read_polygon_soup(const std::string& path) {
   else if (ext.empty()) fail(path, "has no file extension (expected .obj, .off, .ply or .stl)");
   else fail(path, "unsupported file extension " + excerpt(ext) + " (expected .obj, .off, .ply or .stl)");
 
-  const std::string data = read_file(path);
   if (data.empty()) fail(path, "contains no faces (the file is empty)");
   PolygonSoup soup;
   soup.source = path;

@@ -889,7 +889,7 @@ TEST_CASE("read_polygon_soup: empty, missing and non-regular files", "[embed][io
   SECTION("directory") {
     const std::string p = dir.path("folder" + ext);
     fs::create_directory(p);
-    CHECK(error_of(p) == p + ": is a directory, not a mesh file");
+    CHECK(error_of(p) == p + ": is a directory, not a file");
   }
   SECTION("whitespace only") {
     const std::string p = dir.write("blank" + ext, "\n\n   \n");
