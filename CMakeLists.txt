@@ -20,7 +20,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 # CGAL ships its own FindOpenMesh; we want OpenMesh's own config.
 find_package(OpenMesh REQUIRED CONFIG)
-find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage RenderingFreeType)
 find_package(TinyGLTF REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -1,9 +1,11 @@
 // embed: embeds a layout into a target mesh and writes what people open.
 // Thin by design: parse, call libembed, write.
+#include "embed/branch_and_bound.hpp"
 #include "embed/embedding_file.hpp"
 #include "embed/errors.hpp"
 #include "embed/greedy.hpp"
 #include "embed/io/atomic_output.hpp"
+#include "embed/io/bounds_plot.hpp"
 #include "embed/io/embedding_export.hpp"
 #include "embed/io/export.hpp"
 #include "embed/patches.hpp"
@@ -12,7 +14,10 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>

@@ -24,7 +24,9 @@ add_library(embed_io
   src/io/export.cpp
   src/io/atomic_output.cpp
   src/io/embedding_export.cpp
+  src/io/bounds_plot.cpp
 )
 add_library(embed::io ALIAS embed_io)
 target_include_directories(embed_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(embed_io PUBLIC embed::embed PRIVATE TinyGLTF::TinyGLTF ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS embed_io MODULES ${VTK_LIBRARIES})

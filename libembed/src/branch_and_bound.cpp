@@ -1,6 +1,7 @@
 #include "embed/branch_and_bound.hpp"
 
 #include "embed/conflicts.hpp"
+#include "embed/patches.hpp"
 #include "embed/path_search.hpp"
 
 #include <algorithm>
@@ -224,7 +225,8 @@ std::optional<Solution> BranchAndBound::complete_with_candidates(Worker& worker,
     e.insert_path(l_e, *p);
     ++inserted;
   }
-  if (ok) solution = Solution{e.cost(), e.insertions()};
+  // A disk layout can close with the target boundary inside a face: not a solution.
+  if (ok && has_valid_patches(e)) solution = Solution{e.cost(), e.insertions()};
   for (int k = 0; k < inserted; ++k) e.undo_last();
   return solution;
 }

@@ -35,11 +35,22 @@ std::vector<int> update_candidates(const Embedding& embedding, PathSearch& searc
                                    int inserted_l_edge, StepWeight* weight) {
   candidates.paths[inserted_l_edge].reset();
   candidates.blocked[inserted_l_edge] = 0;
+  // An edge split by the insertion keeps its index for one of its halves, so
+  // its midpoint node now names another point: candidates through it are stale.
+  std::vector<int> split_nodes;
+  for (int node : embedding.last_insertion().path.nodes)
+    if (!VirtualNode::is_vertex(node)) split_nodes.push_back(node);
+  std::sort(split_nodes.begin(), split_nodes.end());
+  auto uses_split_node = [&](const VirtualPath& p) {
+    return std::any_of(p.nodes.begin(), p.nodes.end(), [&](int node) {
+      return std::binary_search(split_nodes.begin(), split_nodes.end(), node);
+    });
+  };
   std::vector<int> recomputed;
   for (int l_e = 0; l_e < static_cast<int>(candidates.paths.size()); ++l_e) {
     auto& p = candidates.paths[l_e];
     // Embedded edges have no candidate; blocked ones stay blocked.
-    if (!p || embedding.is_valid_path(l_e, *p)) continue;
+    if (!p || (!uses_split_node(*p) && embedding.is_valid_path(l_e, *p))) continue;
     p = search.shortest_path(embedding, l_e, weight);
     candidates.blocked[l_e] = !p;
     recomputed.push_back(l_e);
@@ -188,10 +199,14 @@ ConflictSet find_conflicts(const Embedding& embedding, const CandidatePaths& can
           if (incident[x].sector == incident[y].sector && incident[x].ring_pos > incident[y].ring_pos)
             add(incident[x].l_edge, incident[y].l_edge, ConflictKind::SectorOrder);
     } else {
+      // Candidates leaving through the same node already intersect; their
+      // relative order is undefined and says nothing about a third edge.
       for (int x = 0; x < k; ++x)
         for (int y = x + 1; y < k; ++y)
           for (int z = y + 1; z < k; ++z)
-            if (!cyclically_ordered(incident[x].ring_pos, incident[y].ring_pos, incident[z].ring_pos)) {
+            if (incident[x].ring_pos != incident[y].ring_pos && incident[y].ring_pos != incident[z].ring_pos &&
+                incident[x].ring_pos != incident[z].ring_pos &&
+                !cyclically_ordered(incident[x].ring_pos, incident[y].ring_pos, incident[z].ring_pos)) {
               add(incident[x].l_edge, incident[y].l_edge, ConflictKind::CyclicOrder);
               add(incident[y].l_edge, incident[z].l_edge, ConflictKind::CyclicOrder);
               add(incident[x].l_edge, incident[z].l_edge, ConflictKind::CyclicOrder);

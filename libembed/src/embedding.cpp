@@ -121,6 +121,9 @@ bool Embedding::is_valid_path(int l_e, const VirtualPath& path) const {
   if (n.front() != s || n.back() != t) return false;
   for (size_t i = 1; i + 1 < n.size(); ++i)
     if (!is_node_free(n[i])) return false;
+  std::vector<int> sorted(n.begin(), n.end());
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) return false;
   auto contains = [](const std::vector<int>& v, int x) {
     return std::find(v.begin(), v.end(), x) != v.end();
   };
@@ -158,7 +161,7 @@ bool Embedding::is_valid_path(int l_e, const VirtualPath& path) const {
     }
     if (!opposite) return false;
   }
-  return true;
+  return !crosses_itself(path);
 }
 
 void Embedding::insert_path(int l_e, const VirtualPath& path) {

@@ -3,6 +3,7 @@
 #include "embed/errors.hpp"
 #include "text.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -81,11 +82,18 @@ Embedding read_embedding(const std::string& path, const LayoutMesh& layout, cons
       throw fail("expected 'landmark l_v t_v'");
     if (l_v != i || t_v < 0 || t_v >= num_target) throw fail("landmark out of range or out of order");
     landmarks[i] = t_v;
+    if (target.is_boundary_vertex(t_v)) throw fail("landmark on the target boundary");
+  }
+  {
+    std::vector<int> sorted = landmarks;
+    std::sort(sorted.begin(), sorted.end());
+    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
+      throw InputError(path + ": two layout vertices share a landmark");
   }
   std::vector<std::array<int, 2>> splits;
   std::vector<std::pair<int, std::vector<int>>> paths;
   while (next_line(tokens)) {
-    tokens >> word;
+    if (!(tokens >> word)) continue;  // blank line
     if (word == "split") {
       int v, a, b;
       if (!(tokens >> v >> a >> b)) throw fail("expected 'split v a b'");
@@ -94,7 +102,8 @@ Embedding read_embedding(const std::string& path, const LayoutMesh& layout, cons
       splits.push_back({a, b});
     } else if (word == "path") {
       int l_e, n;
-      if (!(tokens >> l_e >> n) || l_e < 0 || l_e >= num_le || n < 2)
+      if (!(tokens >> l_e >> n) || l_e < 0 || l_e >= num_le || n < 2 ||
+          n > num_target + static_cast<int>(splits.size()))
         throw fail("expected 'path l_e n v0 .. v(n-1)'");
       std::vector<int> vertices(n);
       for (int& v : vertices)
@@ -123,6 +132,9 @@ Embedding read_embedding(const std::string& path, const LayoutMesh& layout, cons
         throw InputError(path + ": path of layout edge " + std::to_string(l_e) +
                          " uses split vertex " + std::to_string(v) + " out of order");
       const auto& ends = splits[v - num_target];
+      if (ends[0] >= existing || ends[1] >= existing)
+        throw InputError(path + ": split vertex " + std::to_string(v) +
+                         " lies on an edge that does not exist yet");
       const int h = embedding.mesh().find_halfedge(ends[0], ends[1]);
       if (h == RefinableMesh::kInvalid || embedding.mesh().is_boundary_edge(RefinableMesh::edge_of(h)))
         throw InputError(path + ": split vertex " + std::to_string(v) + " lies on no interior edge (" +

@@ -1,6 +1,7 @@
 #include "embed/greedy.hpp"
 
 #include "embed/conflicts.hpp"
+#include "embed/patches.hpp"
 #include "embed/path_search.hpp"
 
 #include <algorithm>
@@ -304,6 +305,10 @@ GreedyResult embed_greedy(Embedding& embedding, const GreedyOptions& options) {
 
   GreedyResult result;
   result.complete = embedding.is_complete();
+  if (result.complete && !has_valid_patches(embedding)) {
+    result.complete = false;
+    result.invalid_patches = true;
+  }
   result.timed_out = timed_out;
   result.cost = embedding.cost();
   result.sequence = embedding.insertion_sequence();

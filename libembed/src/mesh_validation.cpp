@@ -67,6 +67,19 @@ SurfaceTopology check_surface(const PolygonSoup& soup, const std::string& what) 
       }
     }
   }
+  // Two faces on the same corners (in any order) form a pillow or a duplicate.
+  {
+    std::unordered_map<std::string, int> face_of_corners;
+    for (int f = 0; f < nf; ++f) {
+      std::vector<int> corners = soup.faces[f];
+      std::sort(corners.begin(), corners.end());
+      std::string k(reinterpret_cast<const char*>(corners.data()), corners.size() * sizeof(int));
+      auto [it, inserted] = face_of_corners.emplace(std::move(k), f);
+      if (!inserted)
+        refuse(soup, what, "faces " + std::to_string(it->second) + " and " + std::to_string(f) +
+                               " have the same corners");
+    }
+  }
   // Directed edge -> face. A second face on the same directed edge now means
   // a flipped neighbour.
   std::unordered_map<std::uint64_t, int> face_of_directed;

@@ -88,4 +88,8 @@ std::vector<std::string> check_patches(const Embedding& embedding, const Patches
   return problems;
 }
 
+bool has_valid_patches(const Embedding& embedding) {
+  return check_patches(embedding, compute_patches(embedding)).empty();
+}
+
 }  // namespace embed

@@ -172,3 +172,39 @@ TEST_CASE("find_conflicts: a conflict-free root gives one embedding for every or
   REQUIRE(a == embed_in_order(backward));
   REQUIRE(a == embed_in_order(shuffled));
 }
+
+TEST_CASE("update_candidates: kept candidates stay exact and near-shortest", "[conflicts]") {
+  // A candidate kept after an insertion must still describe the path its
+  // nodes trace (midpoint nodes of split edges would name other points), and
+  // be a shortest path up to the refinement's new midpoints (Sec. 4.6).
+  const PolygonSoup sphere = shapes::icosphere(8);
+  int kept = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const LayoutMesh layout = make_layout_mesh(shapes::cube_layout());
+    Embedding e(layout, RefinableMesh(sphere), shapes::random_vertices(8, static_cast<int>(sphere.points.size()), seed));
+    PathSearch search;
+    CandidatePaths c = compute_candidates(e, search);
+    for (int step = 0; step < 8; ++step) {
+      int next = -1;
+      for (int l = 0; l < 12 && next < 0; ++l)
+        if (c.paths[l]) next = l;
+      if (next < 0) break;
+      e.insert_path(next, *c.paths[next]);
+      update_candidates(e, search, c, next);
+      for (int l = 0; l < 12; ++l) {
+        if (!c.paths[l]) continue;
+        ++kept;
+        const auto& nodes = c.paths[l]->nodes;
+        double length = 0;
+        for (size_t i = 0; i + 1 < nodes.size(); ++i)
+          length += (e.node_position(nodes[i + 1]) - e.node_position(nodes[i])).norm();
+        REQUIRE(c.paths[l]->length == Approx(length).epsilon(1e-12));
+        REQUIRE(e.is_valid_path(l, *c.paths[l]));
+        const auto fresh = search.shortest_path(e, l);
+        REQUIRE(fresh);
+        REQUIRE(c.paths[l]->length <= fresh->length * 1.01);
+      }
+    }
+  }
+  REQUIRE(kept > 100);
+}

@@ -64,6 +64,8 @@ public:
     VirtualPath path;
   };
   std::vector<Insertion> insertions() const;
+  /// The most recent insertion. @pre num_embedded() > 0
+  const Insertion& last_insertion() const { return records_.back().insertion; }
 
   /// Nodes next to landmark(from(l_h)) through which a path of the layout
   /// halfedge l_h may leave it without violating the cyclic order (all ring
@@ -80,7 +82,9 @@ public:
   /// Whether a path may use this node (not a foreign landmark, not on an
   /// embedded path, not on the target boundary). Landmarks count as blocked.
   bool is_node_free(int node) const;
-  /// Whether `path` is a valid extension for l_e in the current state.
+  /// Whether `path` is a valid extension for l_e in the current state:
+  /// right endpoints and sectors, free and distinct nodes, neighbouring
+  /// steps, no two steps in one face.
   bool is_valid_path(int l_e, const VirtualPath& path) const;
 
   /// Inserts a path for unembedded l_e, splitting the edges whose midpoints it uses.

@@ -32,7 +32,11 @@ struct GreedyOptions {
 };
 
 struct GreedyResult {
+  /// Every layout edge embedded and every patch a disk bounded by its layout edges.
   bool complete = false;
+  /// All edges embedded, but the target boundary ended up inside a layout
+  /// face (disk layouts only); then complete is false.
+  bool invalid_patches = false;
   double cost = 0;                 ///< total path length of what was embedded
   std::vector<int> sequence;       ///< layout edges in insertion order
   std::vector<int> missing_edges;  ///< layout edges left unembedded

@@ -23,4 +23,9 @@ Patches compute_patches(const Embedding& embedding);
 /// found (empty when all holds).
 std::vector<std::string> check_patches(const Embedding& embedding, const Patches& patches);
 
+/// For a complete embedding: whether its patches pass check_patches. Only a
+/// disk layout can fail (the target boundary inside a layout face); closed
+/// layouts are checked too, as a guard.
+bool has_valid_patches(const Embedding& embedding);
+
 }  // namespace embed

@@ -1,0 +1,151 @@
+#include "embed/io/bounds_plot.hpp"
+
+#include <vtkFreeTypeTools.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPNGWriter.h>
+#include <vtkStdString.h>
+#include <vtkTextProperty.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+namespace embed::io {
+
+namespace {
+
+using Color = std::array<unsigned char, 3>;
+constexpr int kWidth = 900, kHeight = 540;
+constexpr int kLeft = 90, kRight = 30, kTop = 50, kBottom = 60;
+
+class Canvas {
+public:
+  Canvas() {
+    image_->SetDimensions(kWidth, kHeight, 1);
+    image_->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+    std::fill_n(data(), kWidth * kHeight * 3, static_cast<unsigned char>(255));
+  }
+  // y grows upwards in VTK images; callers give y from the top.
+  void pixel(int x, int y_top, const Color& c) {
+    if (x < 0 || x >= kWidth || y_top < 0 || y_top >= kHeight) return;
+    unsigned char* p = data() + 3 * ((kHeight - 1 - y_top) * kWidth + x);
+    std::copy(c.begin(), c.end(), p);
+  }
+  void line(int x0, int y0, int x1, int y1, const Color& c, int width = 1) {
+    const int steps = std::max(std::abs(x1 - x0), std::abs(y1 - y0)) + 1;
+    for (int i = 0; i <= steps; ++i) {
+      const int x = x0 + (x1 - x0) * i / steps, y = y0 + (y1 - y0) * i / steps;
+      for (int dx = -(width / 2); dx <= width / 2; ++dx)
+        for (int dy = -(width / 2); dy <= width / 2; ++dy) pixel(x + dx, y + dy, c);
+    }
+  }
+  /// Text with its left edge at x (or centred / right-aligned) and its top at y.
+  void text(const std::string& s, int x, int y_top, int size, char align = 'l') {
+    vtkNew<vtkTextProperty> prop;
+    prop->SetFontSize(size);
+    prop->SetColor(0.1, 0.1, 0.1);
+    prop->SetBackgroundOpacity(0);
+    vtkNew<vtkImageData> rendered;
+    int dims[2] = {0, 0};
+    if (!vtkFreeTypeTools::GetInstance()->RenderString(prop, vtkStdString(s), 96, rendered, dims)) return;
+    int extent[6];
+    rendered->GetExtent(extent);
+    const int w = extent[1] - extent[0] + 1, h = extent[3] - extent[2] + 1;
+    if (align == 'c') x -= dims[0] / 2;
+    if (align == 'r') x -= dims[0];
+    const auto* src = static_cast<const unsigned char*>(rendered->GetScalarPointer());
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        const unsigned char* p = src + 4 * (j * w + i);
+        const double a = p[3] / 255.0;
+        if (a <= 0) continue;
+        const int px = x + i, py = y_top + (dims[1] - 1 - j);
+        if (px < 0 || px >= kWidth || py < 0 || py >= kHeight) continue;
+        unsigned char* q = data() + 3 * ((kHeight - 1 - py) * kWidth + px);
+        for (int k = 0; k < 3; ++k) q[k] = static_cast<unsigned char>(a * p[k] + (1 - a) * q[k]);
+      }
+  }
+  void save(const std::string& path) {
+    vtkNew<vtkPNGWriter> writer;
+    writer->SetFileName(path.c_str());
+    writer->SetInputData(image_);
+    writer->Write();
+    if (writer->GetErrorCode() != 0) throw std::runtime_error(path + ": cannot write PNG");
+  }
+
+private:
+  unsigned char* data() { return static_cast<unsigned char*>(image_->GetScalarPointer()); }
+  vtkNew<vtkImageData> image_;
+};
+
+std::string format(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.4g", v);
+  return buf;
+}
+
+}  // namespace
+
+void write_bounds_plot(const std::string& path, const std::vector<BoundSample>& samples, double end_time_s,
+                       const std::string& title) {
+  Canvas canvas;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& s : samples) {
+    if (std::isfinite(s.upper_bound)) hi = std::max(hi, s.upper_bound), lo = std::min(lo, s.upper_bound);
+    if (std::isfinite(s.lower_bound) && s.lower_bound > 0) lo = std::min(lo, s.lower_bound), hi = std::max(hi, s.lower_bound);
+  }
+  if (!(lo <= hi)) lo = 0, hi = 1;
+  if (hi - lo < 1e-9 * std::max(1.0, hi)) lo -= 0.5, hi += 0.5;
+  const double pad = 0.05 * (hi - lo);
+  lo -= pad;
+  hi += pad;
+  const double t_end = std::max(end_time_s, 1e-3);
+  const int plot_w = kWidth - kLeft - kRight, plot_h = kHeight - kTop - kBottom;
+  auto X = [&](double t) { return kLeft + static_cast<int>(std::lround(plot_w * std::clamp(t / t_end, 0.0, 1.0))); };
+  auto Y = [&](double v) { return kTop + static_cast<int>(std::lround(plot_h * (hi - std::clamp(v, lo, hi)) / (hi - lo))); };
+
+  const Color axis = {60, 60, 60}, grid = {225, 225, 225}, red = {200, 40, 40}, blue = {40, 90, 200};
+  for (int k = 0; k <= 5; ++k) {
+    const double v = lo + (hi - lo) * k / 5, t = t_end * k / 5;
+    canvas.line(kLeft, Y(v), kLeft + plot_w, Y(v), grid);
+    canvas.line(X(t), kTop, X(t), kTop + plot_h, grid);
+    canvas.text(format(v), kLeft - 8, Y(v) - 8, 12, 'r');
+    canvas.text(format(t), X(t), kTop + plot_h + 6, 12, 'c');
+  }
+  canvas.line(kLeft, kTop, kLeft, kTop + plot_h, axis);
+  canvas.line(kLeft, kTop + plot_h, kLeft + plot_w, kTop + plot_h, axis);
+  canvas.text("time [s]", kLeft + plot_w / 2, kHeight - 28, 13, 'c');
+  canvas.text(title, kLeft + plot_w / 2, 12, 15, 'c');
+
+  // Step functions: a bound holds from its event until the next one.
+  auto draw = [&](auto value, const Color& c) {
+    bool have = false;
+    int px = 0, py = 0;
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const double v = value(samples[i]);
+      if (!std::isfinite(v)) continue;
+      const int x = X(samples[i].time_s), y = Y(v);
+      if (have) {
+        canvas.line(px, py, x, py, c, 2);
+        canvas.line(x, py, x, y, c, 2);
+      }
+      have = true;
+      px = x;
+      py = y;
+    }
+    if (have) canvas.line(px, py, X(t_end), py, c, 2);
+  };
+  draw([](const BoundSample& s) { return s.upper_bound; }, red);
+  draw([](const BoundSample& s) { return s.lower_bound > 0 ? s.lower_bound : std::nan(""); }, blue);
+  canvas.line(kLeft + plot_w - 170, kTop + 14, kLeft + plot_w - 140, kTop + 14, red, 2);
+  canvas.text("upper bound", kLeft + plot_w - 132, kTop + 6, 12);
+  canvas.line(kLeft + plot_w - 170, kTop + 34, kLeft + plot_w - 140, kTop + 34, blue, 2);
+  canvas.text("lower bound", kLeft + plot_w - 132, kTop + 26, 12);
+  canvas.save(path);
+}
+
+}  // namespace embed::io
