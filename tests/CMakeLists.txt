@@ -12,6 +12,7 @@ add_executable(test_embed
   embed/test_embedding.cpp
   embed/test_conflicts.cpp
   embed/test_embedding_file.cpp
+  embed/test_branch_and_bound.cpp
   embed/test_export.cpp
   embed/invariants.cpp
 )

@@ -4,6 +4,8 @@
 #include "embed/patches.hpp"
 #include "embed/path_search.hpp"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -252,9 +254,13 @@ void BranchAndBound::add_child(Worker& worker, int parent, int l_e, const Candid
     child.depth = states_[parent].depth + 1;
     child.path = path;
     child.hash = hash;
-    child.lower_bound = e.cost() + (settings_.lower_bound == LowerBoundKind::EmbeddedPlusCandidates
-                                        ? candidates.total_length()
-                                        : 0.0);
+    // A child's bound is at least its parent's: insertions only remove
+    // options. (Refinement can shorten a recomputed candidate by a hair; the
+    // parent's bound is kept then, as branch-and-bound bounds are inherited.)
+    child.lower_bound = std::max(states_[parent].lower_bound,
+                                 e.cost() + (settings_.lower_bound == LowerBoundKind::EmbeddedPlusCandidates
+                                                 ? candidates.total_length()
+                                                 : 0.0));
     const int remaining = e.num_layout_edges() - e.num_embedded();
     const int conflicting = find_conflicts(e, candidates).num_conflicting();
     if (remaining == 0 || (settings_.delay_nonconflicting && conflicting == 0)) {
@@ -373,7 +379,6 @@ BranchAndBoundResult BranchAndBound::run() {
       settings_.threads > 0 ? settings_.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   result_.threads = threads;
   if (settings_.greedy_init) run_greedy();
-  note_bounds();
 
   std::vector<Worker> workers;
   workers.reserve(threads);
@@ -428,6 +433,9 @@ BranchAndBoundResult BranchAndBound::run() {
   }
 
   result_.seconds = elapsed();
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  result_.peak_rss_mib = usage.ru_maxrss / 1024;
   result_.complete = upper_bound_ < kInfinity;
   result_.cost = upper_bound_;
   // An empty queue means every state was explored or pruned: the bound is

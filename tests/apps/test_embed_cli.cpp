@@ -144,7 +144,7 @@ TEST_CASE("embed: a blocked greedy order exits with 3 and reports it", "[apps]")
   const std::string out = dir.file("out");
   const auto r = run(write_obj(dir.file("cube.obj"), shapes::cube_layout()) + " " +
                          write_obj(dir.file("sphere.obj"), sphere) + " --landmarks " +
-                         write_text(dir.file("lm.txt"), lm) + " --keep-orientation --out " + out,
+                         write_text(dir.file("lm.txt"), lm) + " --algo greedy --keep-orientation --out " + out,
                      dir);
   INFO(r.output);
   REQUIRE(r.exit_code == 3);
@@ -152,4 +152,42 @@ TEST_CASE("embed: a blocked greedy order exits with 3 and reports it", "[apps]")
   const auto report = nlohmann::json::parse(json_file);
   REQUIRE(report["complete"] == false);
   REQUIRE_FALSE(report["missing_edges"].empty());
+}
+
+TEST_CASE("embed: branch-and-bound reports bounds and writes their plot", "[apps]") {
+  TempDir dir;
+  const std::string out = dir.file("out");
+  const auto r = run(kExample + "fish_layout.obj " + kExample + "fish.obj --time-limit 3 --threads 1 --out " + out, dir);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  std::ifstream json_file(fs::path(out) / "report.json");
+  const auto report = nlohmann::json::parse(json_file);
+  REQUIRE(report["algorithm"] == "bnb");
+  for (const char* key : {"cost", "lower_bound", "gap", "proven", "time_to_best_s", "nodes"}) REQUIRE(report.contains(key));
+  REQUIRE(report["lower_bound"].get<double>() <= report["cost"].get<double>());
+  // Never worse than the greedy orders it started from.
+  for (const auto& [name, cost] : report["branch_and_bound"]["greedy_costs"].items())
+    REQUIRE(report["cost"].get<double>() <= cost.get<double>() + 1e-12);
+  std::ifstream csv(fs::path(out) / "bounds.csv");
+  std::string header;
+  std::getline(csv, header);
+  REQUIRE(header == "time_s,upper_bound,lower_bound");
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  REQUIRE(rows == static_cast<int>(report["bound_events"].size()));
+  // A PNG signature.
+  std::ifstream png(fs::path(out) / "bounds.png", std::ios::binary);
+  char magic[8] = {};
+  png.read(magic, 8);
+  REQUIRE(std::string(magic + 1, 3) == "PNG");
+}
+
+TEST_CASE("embed: an unusable --out is a usage error, found before any work", "[apps]") {
+  TempDir dir;
+  const std::string file = write_text(dir.file("plain"), "x");
+  const auto r = run(kExample + "fish_layout.obj " + kExample + "fish.obj --out " + file, dir);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 1);
+  REQUIRE(r.output.find("--out") != std::string::npos);
+  REQUIRE(run(kExample + "fish_layout.obj " + kExample + "fish.obj --out ''", dir).exit_code == 1);
 }

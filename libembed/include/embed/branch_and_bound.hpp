@@ -78,6 +78,7 @@ struct BranchAndBoundResult {
   long long duplicates_skipped = 0;
   std::size_t peak_queue = 0;
   std::size_t peak_live_states = 0;
+  long peak_rss_mib = 0;  ///< of the whole process, at the end
   std::vector<int> sequence;
   std::vector<BoundEvent> events;
   int threads = 1;
