@@ -6,5 +6,5 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh build
 out=out/fish
-build/bin/embed examples/fish/fish_layout.obj examples/fish/fish.obj --algo kraevoy --out "$out"
+build/bin/embed examples/fish/fish_layout.obj examples/fish/fish.obj --time-limit 20 --out "$out"
 echo "outputs in $(pwd)/$out (open paths.vtp / patches.vtp in ParaView, embedding.glb in Blender)"

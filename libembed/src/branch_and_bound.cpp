@@ -7,6 +7,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <cstring>
@@ -88,7 +89,12 @@ public:
   Embedding& embedding() { return embedding_; }
   PathSearch& search() { return search_; }
 
+  /// Puts the worker's embedding at state `target` (no extra insertion).
   void move_to(int target) {
+    if (extra_ >= 0) {
+      embedding_.undo_last();
+      extra_ = -1;
+    }
     const auto& s = *states_;
     int a = at_, b = target;
     std::vector<int> redo;
@@ -108,6 +114,15 @@ public:
     }
     for (auto it = redo.rbegin(); it != redo.rend(); ++it) embedding_.insert_path(s[*it].l_edge, s[*it].path);
     at_ = target;
+  }
+
+  /// Puts the worker at state `target` with l_e inserted on top (a child
+  /// that is being made; kept until the next move).
+  void move_to_child(int target, int l_e, const VirtualPath& path) {
+    if (at_ == target && extra_ == l_e) return;
+    move_to(target);
+    embedding_.insert_path(l_e, path);
+    extra_ = l_e;
   }
 
   /// Candidates of the current state: nearest cached update on the way to the root.
@@ -133,6 +148,31 @@ private:
   PathSearch search_;
   const std::vector<SearchState>* states_;
   int at_ = 0;
+  int extra_ = -1;  ///< edge inserted on top of state at_, or -1
+};
+
+/// Runs fn(worker, i) for i in [0, n), each i once, spread over the workers
+/// (the calling thread is worker 0).
+template <class Fn>
+void parallel_for(std::vector<Worker>& workers, size_t n, Fn fn) {
+  const size_t used = std::min(workers.size(), n);
+  std::atomic<size_t> next{0};
+  auto work = [&](size_t t) {
+    for (size_t i = next++; i < n; i = next++) fn(workers[t], i);
+  };
+  std::vector<std::thread> pool;
+  for (size_t t = 1; t < used; ++t) pool.emplace_back(work, t);
+  if (used > 0) work(0);
+  for (auto& t : pool) t.join();
+}
+
+/// A child being made: the edge, its hash and the candidates its insertion
+/// made stale, with their recomputed paths.
+struct ChildDraft {
+  int l_edge;
+  std::uint64_t hash;
+  std::vector<int> stale;
+  std::vector<std::optional<VirtualPath>> fresh;
 };
 
 class BranchAndBound {
@@ -147,9 +187,9 @@ private:
   double remaining() const { return settings_.time_limit_s - elapsed(); }
   void run_greedy();
   void make_root(Worker& worker);
-  Expansion expand(Worker& worker, int state_id) const;
-  void add_child(Worker& worker, int parent, int l_e, const CandidatePaths& parent_candidates,
-                 Expansion& out) const;
+  Expansion expand(std::vector<Worker>& workers, int state_id) const;
+  void finish_child(Worker& worker, int parent, const CandidatePaths& parent_candidates, const ChildDraft& draft,
+                    Expansion& out) const;
   std::optional<Solution> complete_with_candidates(Worker& worker, CandidatePaths candidates) const;
   void offer(Solution solution, const std::string& from);
   void push(SearchState state);
@@ -233,59 +273,88 @@ std::optional<Solution> BranchAndBound::complete_with_candidates(Worker& worker,
   return solution;
 }
 
-void BranchAndBound::add_child(Worker& worker, int parent, int l_e, const CandidatePaths& parent_candidates,
-                               Expansion& out) const {
-  Embedding& e = worker.embedding();
+void BranchAndBound::finish_child(Worker& worker, int parent, const CandidatePaths& parent_candidates,
+                                  const ChildDraft& draft, Expansion& out) const {
+  const int l_e = draft.l_edge;
   const VirtualPath& path = *parent_candidates.paths[l_e];
-  // Known embeddings are skipped before any search; the set is only written
-  // between parallel phases.
-  const std::uint64_t hash = states_[parent].hash + edge_hash(e, l_e, path);
-  if (settings_.hashing && seen_.count(hash)) {
-    ++out.duplicates;
+  worker.move_to_child(parent, l_e, path);
+  Embedding& e = worker.embedding();
+  CandidatePaths candidates = parent_candidates;
+  candidates.paths[l_e].reset();
+  for (size_t k = 0; k < draft.stale.size(); ++k) {
+    candidates.paths[draft.stale[k]] = draft.fresh[k];
+    candidates.blocked[draft.stale[k]] = !draft.fresh[k];
+  }
+  if (candidates.any_blocked()) return;  // dead end (Sec. 4.3)
+  SearchState child;
+  child.parent = parent;
+  child.l_edge = l_e;
+  child.depth = states_[parent].depth + 1;
+  child.path = path;
+  child.hash = draft.hash;
+  // A child's bound is at least its parent's: insertions only remove
+  // options. (Refinement can shorten a recomputed candidate by a hair; the
+  // parent's bound is kept then, as branch-and-bound bounds are inherited.)
+  child.lower_bound = std::max(states_[parent].lower_bound,
+                               e.cost() + (settings_.lower_bound == LowerBoundKind::EmbeddedPlusCandidates
+                                               ? candidates.total_length()
+                                               : 0.0));
+  const int remaining = e.num_layout_edges() - e.num_embedded();
+  const int conflicting = find_conflicts(e, candidates).num_conflicting();
+  if (remaining == 0 || (settings_.delay_nonconflicting && conflicting == 0)) {
+    if (auto s = complete_with_candidates(worker, candidates)) out.solutions.push_back(std::move(*s));
     return;
   }
-  e.insert_path(l_e, path);
-  CandidatePaths candidates = parent_candidates;
-  const std::vector<int> recomputed = update_candidates(e, worker.search(), candidates, l_e);
-  if (!candidates.any_blocked()) {
-    SearchState child;
-    child.parent = parent;
-    child.l_edge = l_e;
-    child.depth = states_[parent].depth + 1;
-    child.path = path;
-    child.hash = hash;
-    // A child's bound is at least its parent's: insertions only remove
-    // options. (Refinement can shorten a recomputed candidate by a hair; the
-    // parent's bound is kept then, as branch-and-bound bounds are inherited.)
-    child.lower_bound = std::max(states_[parent].lower_bound,
-                                 e.cost() + (settings_.lower_bound == LowerBoundKind::EmbeddedPlusCandidates
-                                                 ? candidates.total_length()
-                                                 : 0.0));
-    const int remaining = e.num_layout_edges() - e.num_embedded();
-    const int conflicting = find_conflicts(e, candidates).num_conflicting();
-    if (remaining == 0 || (settings_.delay_nonconflicting && conflicting == 0)) {
-      if (auto s = complete_with_candidates(worker, candidates)) out.solutions.push_back(std::move(*s));
-    } else {
-      const int branching = settings_.delay_nonconflicting ? conflicting : remaining;
-      child.priority = settings_.priority == SearchPriority::ConflictsTimesLowerBound
-                           ? branching * child.lower_bound
-                           : child.lower_bound;
-      for (int r : recomputed) child.candidate_updates.push_back({r, candidates.paths[r]});
-      out.children.push_back(std::move(child));
-    }
-  }
-  e.undo_last();
+  const int branching = settings_.delay_nonconflicting ? conflicting : remaining;
+  child.priority = settings_.priority == SearchPriority::ConflictsTimesLowerBound ? branching * child.lower_bound
+                                                                                  : child.lower_bound;
+  for (size_t k = 0; k < draft.stale.size(); ++k) child.candidate_updates.push_back({draft.stale[k], draft.fresh[k]});
+  out.children.push_back(std::move(child));
 }
 
-Expansion BranchAndBound::expand(Worker& worker, int state_id) const {
+Expansion BranchAndBound::expand(std::vector<Worker>& workers, int state_id) const {
+  Worker& first = workers[0];
+  first.move_to(state_id);
+  const CandidatePaths candidates = first.candidates();
+  const ConflictSet conflicts = find_conflicts(first.embedding(), candidates);
   Expansion out;
-  worker.move_to(state_id);
-  const CandidatePaths candidates = worker.candidates();
-  const ConflictSet conflicts = find_conflicts(worker.embedding(), candidates);
-  for (int l_e = 0; l_e < worker.embedding().num_layout_edges(); ++l_e) {
-    if (worker.embedding().is_embedded(l_e) || !candidates.paths[l_e]) continue;
+  std::vector<ChildDraft> drafts;
+  for (int l_e = 0; l_e < first.embedding().num_layout_edges(); ++l_e) {
+    if (first.embedding().is_embedded(l_e) || !candidates.paths[l_e]) continue;
     if (settings_.delay_nonconflicting && !conflicts.is_conflicting[l_e]) continue;
-    add_child(worker, state_id, l_e, candidates, out);
+    // Known embeddings are skipped before any search; the set is only
+    // written between expansions.
+    const std::uint64_t hash = states_[state_id].hash + edge_hash(first.embedding(), l_e, *candidates.paths[l_e]);
+    if (settings_.hashing && seen_.count(hash)) {
+      ++out.duplicates;
+      continue;
+    }
+    drafts.push_back({l_e, hash, {}, {}});
+  }
+  // Which candidates each child makes stale.
+  parallel_for(workers, drafts.size(), [&](Worker& w, size_t i) {
+    ChildDraft& d = drafts[i];
+    w.move_to_child(state_id, d.l_edge, *candidates.paths[d.l_edge]);
+    d.stale = stale_candidates(w.embedding(), candidates, d.l_edge);
+    d.fresh.resize(d.stale.size());
+  });
+  // The searches, all children's together, spread over the workers: one
+  // state's children alone are too few and too uneven to share out. The
+  // search does not depend on the thread count.
+  std::vector<std::pair<size_t, size_t>> searches;
+  for (size_t c = 0; c < drafts.size(); ++c)
+    for (size_t k = 0; k < drafts[c].stale.size(); ++k) searches.push_back({c, k});
+  parallel_for(workers, searches.size(), [&](Worker& w, size_t i) {
+    ChildDraft& d = drafts[searches[i].first];
+    w.move_to_child(state_id, d.l_edge, *candidates.paths[d.l_edge]);
+    d.fresh[searches[i].second] = w.search().shortest_path(w.embedding(), d.stale[searches[i].second]);
+  });
+  std::vector<Expansion> per_child(drafts.size());
+  parallel_for(workers, drafts.size(),
+               [&](Worker& w, size_t i) { finish_child(w, state_id, candidates, drafts[i], per_child[i]); });
+  for (auto& part : per_child) {
+    for (auto& c : part.children) out.children.push_back(std::move(c));
+    for (auto& x : part.solutions) out.solutions.push_back(std::move(x));
   }
   return out;
 }
@@ -387,44 +456,29 @@ BranchAndBoundResult BranchAndBound::run() {
   note_bounds();
 
   double last_progress = elapsed();
-  std::vector<int> batch;
-  std::vector<Expansion> expansions;
   while (!queue_.empty()) {
     if (remaining() <= 0) {
       result_.timed_out = true;
       break;
     }
     if (upper_bound_ < kInfinity && (upper_bound_ - global_lower_bound()) <= settings_.gap * upper_bound_) break;
-    // Take one state per thread; states the incumbent has overtaken are pruned.
-    batch.clear();
-    while (!queue_.empty() && static_cast<int>(batch.size()) < threads) {
-      const QueueEntry top = queue_.top();
-      queue_.pop();
-      queued_lower_bounds_.erase(queued_lower_bounds_.find(top.lower_bound));
-      SearchState& s = states_[top.id];
-      s.expanded = true;
-      if (s.lower_bound >= (1 - settings_.gap) * upper_bound_) {
-        if (s.lower_bound < upper_bound_) pruned_lower_bound_ = std::min(pruned_lower_bound_, s.lower_bound);
-        release(top.id);
-        continue;
-      }
-      batch.push_back(top.id);
+    const QueueEntry top = queue_.top();
+    queue_.pop();
+    queued_lower_bounds_.erase(queued_lower_bounds_.find(top.lower_bound));
+    SearchState& state = states_[top.id];
+    state.expanded = true;
+    // States the incumbent has overtaken since they were queued are pruned.
+    if (state.lower_bound >= (1 - settings_.gap) * upper_bound_) {
+      if (state.lower_bound < upper_bound_) pruned_lower_bound_ = std::min(pruned_lower_bound_, state.lower_bound);
+      release(top.id);
+      continue;
     }
-    if (batch.empty()) continue;
-    // Expand in parallel; merge in batch order so results do not depend on timing.
-    expansions.assign(batch.size(), {});
-    std::vector<std::thread> pool;
-    for (size_t i = 1; i < batch.size(); ++i)
-      pool.emplace_back([&, i] { expansions[i] = expand(workers[i], batch[i]); });
-    expansions[0] = expand(workers[0], batch[0]);
-    for (auto& t : pool) t.join();
-    result_.nodes += static_cast<long long>(batch.size());
-    for (size_t i = 0; i < batch.size(); ++i) {
-      result_.duplicates_skipped += expansions[i].duplicates;
-      for (auto& s : expansions[i].solutions) offer(std::move(s), "branch-and-bound");
-      for (auto& c : expansions[i].children) push(std::move(c));
-      release(batch[i]);
-    }
+    Expansion expansion = expand(workers, top.id);
+    ++result_.nodes;
+    result_.duplicates_skipped += expansion.duplicates;
+    for (auto& s : expansion.solutions) offer(std::move(s), "branch-and-bound");
+    for (auto& c : expansion.children) push(std::move(c));
+    release(top.id);
     note_bounds();
     if (settings_.progress && elapsed() - last_progress >= settings_.progress_interval_s) {
       settings_.progress(progress());

@@ -31,10 +31,8 @@ CandidatePaths compute_candidates(const Embedding& embedding, PathSearch& search
   return c;
 }
 
-std::vector<int> update_candidates(const Embedding& embedding, PathSearch& search, CandidatePaths& candidates,
-                                   int inserted_l_edge, StepWeight* weight) {
-  candidates.paths[inserted_l_edge].reset();
-  candidates.blocked[inserted_l_edge] = 0;
+std::vector<int> stale_candidates(const Embedding& embedding, const CandidatePaths& candidates,
+                                  int inserted_l_edge) {
   // An edge split by the insertion keeps its index for one of its halves, so
   // its midpoint node now names another point: candidates through it are stale.
   std::vector<int> split_nodes;
@@ -46,16 +44,26 @@ std::vector<int> update_candidates(const Embedding& embedding, PathSearch& searc
       return std::binary_search(split_nodes.begin(), split_nodes.end(), node);
     });
   };
-  std::vector<int> recomputed;
+  std::vector<int> stale;
   for (int l_e = 0; l_e < static_cast<int>(candidates.paths.size()); ++l_e) {
-    auto& p = candidates.paths[l_e];
+    const auto& p = candidates.paths[l_e];
     // Embedded edges have no candidate; blocked ones stay blocked.
-    if (!p || (!uses_split_node(*p) && embedding.is_valid_path(l_e, *p))) continue;
-    p = search.shortest_path(embedding, l_e, weight);
-    candidates.blocked[l_e] = !p;
-    recomputed.push_back(l_e);
+    if (l_e == inserted_l_edge || !p) continue;
+    if (uses_split_node(*p) || !embedding.is_valid_path(l_e, *p)) stale.push_back(l_e);
   }
-  return recomputed;
+  return stale;
+}
+
+std::vector<int> update_candidates(const Embedding& embedding, PathSearch& search, CandidatePaths& candidates,
+                                   int inserted_l_edge, StepWeight* weight) {
+  const std::vector<int> stale = stale_candidates(embedding, candidates, inserted_l_edge);
+  candidates.paths[inserted_l_edge].reset();
+  candidates.blocked[inserted_l_edge] = 0;
+  for (int l_e : stale) {
+    candidates.paths[l_e] = search.shortest_path(embedding, l_e, weight);
+    candidates.blocked[l_e] = !candidates.paths[l_e];
+  }
+  return stale;
 }
 
 int ConflictSet::num_conflicting() const {

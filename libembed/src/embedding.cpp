@@ -16,8 +16,15 @@ Embedding::Embedding(const LayoutMesh& layout, RefinableMesh target, std::vector
   t_vertex_landmark_.assign(mesh_.num_vertices(), kNone);
   t_vertex_path_.assign(mesh_.num_vertices(), kNone);
   t_edge_path_.assign(mesh_.num_edges(), kNone);
-  for (int l_v = 0; l_v < static_cast<int>(landmarks_.size()); ++l_v)
+  size_node_flags();
+  for (int l_v = 0; l_v < static_cast<int>(landmarks_.size()); ++l_v) {
     t_vertex_landmark_[landmarks_[l_v]] = l_v;
+    node_blocked_[VirtualNode::of_vertex(landmarks_[l_v])] = 1;
+  }
+  for (int v = 0; v < mesh_.num_vertices(); ++v)
+    if (mesh_.is_boundary_vertex(v)) node_blocked_[VirtualNode::of_vertex(v)] = 1;
+  for (int e = 0; e < mesh_.num_edges(); ++e)
+    if (mesh_.is_boundary_edge(e)) node_blocked_[VirtualNode::of_edge(e)] = 1;
   paths_.resize(layout.n_edges());
   lengths_.assign(layout.n_edges(), 0.0);
 }
@@ -55,12 +62,8 @@ Eigen::Vector3d Embedding::node_position(int node) const {
   return VirtualNode::is_vertex(node) ? mesh_.position(i) : mesh_.edge_midpoint(i);
 }
 
-bool Embedding::is_node_free(int node) const {
-  const int i = VirtualNode::index(node);
-  if (VirtualNode::is_vertex(node))
-    return t_vertex_landmark_[i] == kNone && t_vertex_path_[i] == kNone &&
-           !mesh_.is_boundary_vertex(i);
-  return t_edge_path_[i] == kNone && !mesh_.is_boundary_edge(i);
+void Embedding::size_node_flags() {
+  node_blocked_.resize(2 * static_cast<size_t>(std::max(mesh_.num_vertices(), mesh_.num_edges())) + 2, 0);
 }
 
 std::vector<int> Embedding::ring_nodes(int t_v) const {
@@ -179,6 +182,7 @@ void Embedding::insert_path(int l_e, const VirtualPath& path) {
     t_vertex_landmark_.push_back(kNone);
     t_vertex_path_.push_back(kNone);
     t_edge_path_.resize(mesh_.num_edges(), kNone);
+    size_node_flags();
     vertices.push_back(v);
   }
   double length = 0;
@@ -187,9 +191,13 @@ void Embedding::insert_path(int l_e, const VirtualPath& path) {
     if (h == RefinableMesh::kInvalid)
       throw std::logic_error("insert_path: path nodes are not adjacent after refinement");
     t_edge_path_[RefinableMesh::edge_of(h)] = l_e;
+    node_blocked_[VirtualNode::of_edge(RefinableMesh::edge_of(h))] = 1;
     length += mesh_.edge_length(RefinableMesh::edge_of(h));
   }
-  for (size_t i = 1; i + 1 < vertices.size(); ++i) t_vertex_path_[vertices[i]] = l_e;
+  for (size_t i = 1; i + 1 < vertices.size(); ++i) {
+    t_vertex_path_[vertices[i]] = l_e;
+    node_blocked_[VirtualNode::of_vertex(vertices[i])] = 1;
+  }
   paths_[l_e] = std::move(vertices);
   lengths_[l_e] = length;
   cost_ += length;
@@ -210,9 +218,15 @@ void Embedding::undo_last() {
   records_.pop_back();
   sequence_.pop_back();
   auto& p = paths_[l_e];
-  for (size_t i = 0; i + 1 < p.size(); ++i)
-    t_edge_path_[RefinableMesh::edge_of(mesh_.find_halfedge(p[i], p[i + 1]))] = kNone;
-  for (size_t i = 1; i + 1 < p.size(); ++i) t_vertex_path_[p[i]] = kNone;
+  for (size_t i = 0; i + 1 < p.size(); ++i) {
+    const int e = RefinableMesh::edge_of(mesh_.find_halfedge(p[i], p[i + 1]));
+    t_edge_path_[e] = kNone;
+    node_blocked_[VirtualNode::of_edge(e)] = 0;  // path edges are interior edges
+  }
+  for (size_t i = 1; i + 1 < p.size(); ++i) {
+    t_vertex_path_[p[i]] = kNone;
+    node_blocked_[VirtualNode::of_vertex(p[i])] = 0;  // neither landmark nor boundary
+  }
   p.clear();
   lengths_[l_e] = 0;
   // Re-summed in insertion order so that undo restores the cost bit for bit.
@@ -222,6 +236,8 @@ void Embedding::undo_last() {
   t_vertex_landmark_.resize(mesh_.num_vertices());
   t_vertex_path_.resize(mesh_.num_vertices());
   t_edge_path_.resize(mesh_.num_edges());
+  // Flags of removed elements are all clear again: a split creates interior
+  // elements only, and the path's own were just cleared above.
 }
 
 }  // namespace embed

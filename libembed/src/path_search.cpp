@@ -49,14 +49,14 @@ std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_
   }
   const Eigen::Vector3d goal_pos = mesh.position(t_t);
   heap_.clear();
-  auto push = [&](int node, double g, int parent) {
+  auto push = [&](int node, const Eigen::Vector3d& pos, double g, int parent) {
     dist_[node] = g;
     parent_[node] = parent;
     stamp_[node] = query_;
-    heap_.push_back({g + (embedding.node_position(node) - goal_pos).norm(), node});
+    heap_.push_back({g + (pos - goal_pos).norm(), node});
     std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
   };
-  push(source, 0.0, -1);
+  push(source, mesh.position(t_s), 0.0, -1);
 
   auto relax = [&](int u, const Eigen::Vector3d& u_pos, int w) {
     if (w == goal) {
@@ -66,10 +66,11 @@ std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_
     }
     if (u == source && !contains(leave_through, w)) return;
     if (closed_stamp_[w] == query_) return;
-    double step = (embedding.node_position(w) - u_pos).norm();
+    const Eigen::Vector3d w_pos = embedding.node_position(w);
+    double step = (w_pos - u_pos).norm();
     if (weight) step *= weight->factor(embedding, w, t_s, t_t);
     const double g = dist_[u] + step;
-    if (stamp_[w] != query_ || g < dist_[w]) push(w, g, u);
+    if (stamp_[w] != query_ || g < dist_[w]) push(w, w_pos, g, u);
   };
 
   while (!heap_.empty()) {

@@ -31,6 +31,8 @@ CandidatePaths compute_candidates(const Embedding& embedding, PathSearch& search
 /// shortest valid path, since an insertion only removes options (up to the
 /// new midpoints of the refinement; Sec. 4.6 keeps such candidates as well).
 /// Clears the inserted edge's candidate. Returns the edges recomputed.
+/// stale_candidates() alone tells which ones that will be.
+std::vector<int> stale_candidates(const Embedding& embedding, const CandidatePaths& candidates, int inserted_l_edge);
 std::vector<int> update_candidates(const Embedding& embedding, PathSearch& search, CandidatePaths& candidates,
                                    int inserted_l_edge, StepWeight* weight = nullptr);
 

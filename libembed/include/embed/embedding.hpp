@@ -81,7 +81,7 @@ public:
 
   /// Whether a path may use this node (not a foreign landmark, not on an
   /// embedded path, not on the target boundary). Landmarks count as blocked.
-  bool is_node_free(int node) const;
+  bool is_node_free(int node) const { return !node_blocked_[node]; }
   /// Whether `path` is a valid extension for l_e in the current state:
   /// right endpoints and sectors, free and distinct nodes, neighbouring
   /// steps, no two steps in one face.
@@ -112,6 +112,10 @@ private:
   RefinableMesh mesh_;
   std::vector<int> landmarks_;
   std::vector<int> t_vertex_landmark_, t_vertex_path_, t_edge_path_;
+  /// Per virtual node: landmark, on a path, or on the boundary. Derived from
+  /// the arrays above; kept because the path search asks for every step.
+  std::vector<unsigned char> node_blocked_;
+  void size_node_flags();
   std::vector<std::vector<int>> paths_;
   std::vector<double> lengths_;
   std::vector<int> sequence_;
