@@ -4,4 +4,4 @@ target_link_libraries(embed_app PRIVATE embed::embed embed::io CLI11::CLI11 nloh
 
 add_executable(embed_bench embed_bench.cpp)
 set_target_properties(embed_bench PROPERTIES OUTPUT_NAME embed-bench RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-target_link_libraries(embed_bench PRIVATE embed::embed CLI11::CLI11)
+target_link_libraries(embed_bench PRIVATE embed::embed embed::io CLI11::CLI11)

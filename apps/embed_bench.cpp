@@ -1,7 +1,13 @@
-// embed-bench: a fixed suite of embedding problems; prints one row per case
-// and algorithm (cost, completeness, time, search work, peak memory).
+// embed-bench: a fixed suite of embedding problems. Modes:
+//   greedy    one row per case and greedy order (cost, time, search work)
+//   bnb       one row per case: greedy costs, B&B cost, bounds, gap, times, nodes
+//   ablation  B&B per case with each feature switched off in turn (paper
+//             Fig. 12), a table of times to proof and a PNG of the share of
+//             cases finished over time
 // Not a test: numbers go to docs/BENCHMARKS.md.
+#include "embed/branch_and_bound.hpp"
 #include "embed/greedy.hpp"
+#include "embed/io/bounds_plot.hpp"
 #include "embed/problem.hpp"
 #include "embed/shapes.hpp"
 
@@ -13,6 +19,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <limits>
+#include <map>
 #include <iostream>
 
 namespace {
@@ -38,11 +46,11 @@ embed::Problem from_files(const std::string& target, const std::string& layout, 
   return embed::load_problem(o);
 }
 
-/// Cube layout on a 20480-face icosphere with seeded random landmarks; the
+/// Cube layout on an icosphere (20 frequency^2 faces) with seeded random landmarks; the
 /// layout orientation is chosen as load_problem would.
-embed::Problem sphere_cube(std::uint64_t seed) {
+embed::Problem sphere_cube(int frequency, std::uint64_t seed) {
   embed::Problem p;
-  p.target_soup = embed::shapes::icosphere(32);
+  p.target_soup = embed::shapes::icosphere(frequency);
   p.target_topology = embed::validate_target(p.target_soup);
   p.target = embed::RefinableMesh(p.target_soup);
   p.layout_soup = embed::shapes::cube_layout();
@@ -58,23 +66,15 @@ embed::Problem sphere_cube(std::uint64_t seed) {
   return p;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"Runs the embedding benchmark suite and prints one row per case and algorithm.", "embed-bench"};
-  std::string data = "../shared/data", filter;
-  std::vector<std::string> algo_names = {"greedy", "praun", "kraevoy", "schreiner"};
-  app.add_option("--data", data, "folder of the shared test data")->default_val("../shared/data");
-  app.add_option("--filter", filter, "run only cases whose name contains this text");
-  app.add_option("--algos", algo_names, "algorithms to run")->default_str("greedy praun kraevoy schreiner");
-  CLI11_PARSE(app, argc, argv);
-
+std::vector<Case> suite(const std::string& data) {
   const std::string alexh = data + "/github-7-AlexH-layout-embedding-optimization/data/";
   const std::string oded = data + "/github-odedstein-meshes/objects/";
   const std::string synth = data + "/synthetic/";
   std::vector<Case> cases;
   for (std::uint64_t seed = 1; seed <= 5; ++seed)
-    cases.push_back({"sphere20k-cube-s" + std::to_string(seed), [seed] { return sphere_cube(seed); }});
+    cases.push_back({"sphere20k-cube-s" + std::to_string(seed), [seed] { return sphere_cube(32, seed); }});
+  for (std::uint64_t seed = 1; seed <= 5; ++seed)
+    cases.push_back({"sphere5k-cube-s" + std::to_string(seed), [seed] { return sphere_cube(16, seed); }});
   auto file_case = [&](const std::string& name, const std::string& t, const std::string& l, const std::string& lm,
                        bool fit) {
     if (!std::filesystem::exists(t)) return;
@@ -92,7 +92,10 @@ int main(int argc, char** argv) {
     for (const char* l : {"cube", "octahedron", "icosahedron"})
       file_case(std::string(s) + "-" + l, synth + s + "/target.obj", synth + s + "/layout_" + l + ".obj",
                 synth + s + "/landmarks_" + l + ".vts", false);
+  return cases;
+}
 
+void run_greedy(const std::vector<Case>& cases, const std::vector<std::string>& algo_names) {
   const std::map<std::string, embed::GreedyAlgorithm> algorithms = {
       {"greedy", embed::GreedyAlgorithm::ShortestFirst},
       {"praun", embed::GreedyAlgorithm::Praun},
@@ -101,7 +104,6 @@ int main(int argc, char** argv) {
   std::printf("%-36s %-10s %8s %7s %6s %12s %10s %12s %8s\n", "case", "algorithm", "layout_E", "target_V", "done",
               "cost", "time_s", "settled", "rss_MiB");
   for (const auto& c : cases) {
-    if (!filter.empty() && c.name.find(filter) == std::string::npos) continue;
     const embed::Problem problem = c.load();
     for (const auto& name : algo_names) {
       embed::Embedding embedding(problem.layout, problem.target, problem.landmarks);
@@ -112,5 +114,99 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
     }
   }
+}
+
+void run_bnb(const std::vector<Case>& cases, const embed::BranchAndBoundSettings& settings) {
+  std::printf("%-30s %10s %10s %10s %7s %6s %9s %9s %8s %8s %8s\n", "case", "greedy", "bnb", "lower", "gap%",
+              "proven", "t_best_s", "t_end_s", "nodes", "nodes/s", "rss_MiB");
+  for (const auto& c : cases) {
+    const embed::Problem problem = c.load();
+    embed::Embedding embedding(problem.layout, problem.target, problem.landmarks);
+    const embed::BranchAndBoundResult r = embed::branch_and_bound(embedding, settings);
+    double best_greedy = std::numeric_limits<double>::infinity();
+    for (const auto& [name, cost] : r.greedy_costs) best_greedy = std::min(best_greedy, cost);
+    const double search_s = std::max(1e-9, r.seconds - r.greedy_seconds);
+    std::printf("%-30s %10.4f %10.4f %10.4f %7.2f %6s %9.2f %9.2f %8lld %8.1f %8ld\n", c.name.c_str(), best_greedy,
+                r.cost, r.lower_bound, 100 * r.gap, r.proven ? "yes" : "no", r.time_to_best_s, r.seconds, r.nodes,
+                r.nodes / search_s, r.peak_rss_mib);
+    std::fflush(stdout);
+  }
+}
+
+void run_ablation(const std::vector<Case>& cases, embed::BranchAndBoundSettings base, const std::string& plot) {
+  // As in the paper's ablation, no greedy incumbent, so that only the
+  // search's own features are compared.
+  base.greedy_init = false;
+  std::vector<std::pair<std::string, embed::BranchAndBoundSettings>> configs = {{"full", base}};
+  auto add = [&](const std::string& name, auto change) {
+    embed::BranchAndBoundSettings s = base;
+    change(s);
+    configs.push_back({name, s});
+  };
+  add("no hashing", [](auto& s) { s.hashing = false; });
+  add("no delaying", [](auto& s) { s.delay_nonconflicting = false; });
+  add("priority lb", [](auto& s) { s.priority = embed::SearchPriority::LowerBound; });
+  add("lb embedded only", [](auto& s) { s.lower_bound = embed::LowerBoundKind::EmbeddedOnly; });
+  std::vector<std::vector<double>> finish(configs.size());
+  std::printf("%-30s", "case (time to proof, s)");
+  for (const auto& [name, s] : configs) std::printf(" %16s", name.c_str());
+  std::printf("\n");
+  for (const auto& c : cases) {
+    const embed::Problem problem = c.load();
+    std::printf("%-30s", c.name.c_str());
+    for (size_t k = 0; k < configs.size(); ++k) {
+      embed::Embedding embedding(problem.layout, problem.target, problem.landmarks);
+      const auto r = embed::branch_and_bound(embedding, configs[k].second);
+      if (r.proven) {
+        finish[k].push_back(r.seconds);
+        std::printf(" %16.2f", r.seconds);
+      } else {
+        std::printf(" %10s %4.1f%%", "-", 100 * r.gap);
+      }
+      std::fflush(stdout);
+    }
+    std::printf("\n");
+  }
+  if (plot.empty()) return;
+  embed::io::StepPlot p;
+  p.title = "ablation: share of cases proven within the gap";
+  p.x_label = "time [s]";
+  p.y_label = "cases finished [%]";
+  p.x_max = base.time_limit_s;
+  for (size_t k = 0; k < configs.size(); ++k) {
+    std::sort(finish[k].begin(), finish[k].end());
+    embed::io::StepSeries series{configs[k].first, {{0.0, 0.0}}};
+    for (size_t i = 0; i < finish[k].size(); ++i)
+      series.points.push_back({finish[k][i], 100.0 * (i + 1) / cases.size()});
+    p.series.push_back(series);
+  }
+  embed::io::write_step_plot(plot, p);
+  std::printf("plot: %s\n", plot.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Runs the embedding benchmark suite and prints one row per case (and algorithm).", "embed-bench"};
+  std::string data = "../shared/data", filter, mode = "greedy", plot;
+  std::vector<std::string> algo_names = {"greedy", "praun", "kraevoy", "schreiner"};
+  embed::BranchAndBoundSettings bnb;
+  bnb.time_limit_s = 60;
+  app.add_option("--mode", mode, "greedy, bnb or ablation")->check(CLI::IsMember({"greedy", "bnb", "ablation"}));
+  app.add_option("--data", data, "folder of the shared test data")->default_val("../shared/data");
+  app.add_option("--filter", filter, "run only cases whose name contains this text");
+  app.add_option("--algos", algo_names, "greedy mode: algorithms to run")->default_str("greedy praun kraevoy schreiner");
+  app.add_option("--time-limit", bnb.time_limit_s, "bnb/ablation: seconds per run")->default_val(60);
+  app.add_option("--threads", bnb.threads, "bnb/ablation: worker threads (0 = all)")->default_val(1);
+  app.add_option("--gap", bnb.gap, "bnb/ablation: relative optimality gap")->default_val(0.01);
+  app.add_option("--plot", plot, "ablation: PNG of the share of cases finished over time");
+  CLI11_PARSE(app, argc, argv);
+
+  std::vector<Case> cases;
+  for (auto& c : suite(data))
+    if (filter.empty() || c.name.find(filter) != std::string::npos) cases.push_back(std::move(c));
+  if (mode == "greedy") run_greedy(cases, algo_names);
+  else if (mode == "bnb") run_bnb(cases, bnb);
+  else run_ablation(cases, bnb, plot);
   return 0;
 }

@@ -84,33 +84,32 @@ private:
 
 std::string format(double v) {
   char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.4g", v);
+  std::snprintf(buf, sizeof(buf), "%.4g", std::abs(v) < 1e-12 ? 0.0 : v);
   return buf;
 }
 
 }  // namespace
 
-void write_bounds_plot(const std::string& path, const std::vector<BoundSample>& samples, double end_time_s,
-                       const std::string& title) {
+void write_step_plot(const std::string& path, const StepPlot& plot) {
   Canvas canvas;
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const auto& s : samples) {
-    if (std::isfinite(s.upper_bound)) hi = std::max(hi, s.upper_bound), lo = std::min(lo, s.upper_bound);
-    if (std::isfinite(s.lower_bound) && s.lower_bound > 0) lo = std::min(lo, s.lower_bound), hi = std::max(hi, s.lower_bound);
-  }
+  for (const auto& series : plot.series)
+    for (const auto& [x, y] : series.points)
+      if (std::isfinite(y)) lo = std::min(lo, y), hi = std::max(hi, y);
   if (!(lo <= hi)) lo = 0, hi = 1;
-  if (hi - lo < 1e-9 * std::max(1.0, hi)) lo -= 0.5, hi += 0.5;
+  if (hi - lo < 1e-9 * std::max(1.0, std::abs(hi))) lo -= 0.5, hi += 0.5;
   const double pad = 0.05 * (hi - lo);
   lo -= pad;
   hi += pad;
-  const double t_end = std::max(end_time_s, 1e-3);
+  const double x_max = std::max(plot.x_max, 1e-3);
   const int plot_w = kWidth - kLeft - kRight, plot_h = kHeight - kTop - kBottom;
-  auto X = [&](double t) { return kLeft + static_cast<int>(std::lround(plot_w * std::clamp(t / t_end, 0.0, 1.0))); };
+  auto X = [&](double t) { return kLeft + static_cast<int>(std::lround(plot_w * std::clamp(t / x_max, 0.0, 1.0))); };
   auto Y = [&](double v) { return kTop + static_cast<int>(std::lround(plot_h * (hi - std::clamp(v, lo, hi)) / (hi - lo))); };
 
-  const Color axis = {60, 60, 60}, grid = {225, 225, 225}, red = {200, 40, 40}, blue = {40, 90, 200};
+  const Color axis = {60, 60, 60}, grid = {225, 225, 225};
+  const Color palette[] = {{200, 40, 40}, {40, 90, 200}, {30, 150, 60}, {220, 140, 20}, {130, 60, 170}, {20, 160, 170}};
   for (int k = 0; k <= 5; ++k) {
-    const double v = lo + (hi - lo) * k / 5, t = t_end * k / 5;
+    const double v = lo + (hi - lo) * k / 5, t = x_max * k / 5;
     canvas.line(kLeft, Y(v), kLeft + plot_w, Y(v), grid);
     canvas.line(X(t), kTop, X(t), kTop + plot_h, grid);
     canvas.text(format(v), kLeft - 8, Y(v) - 8, 12, 'r');
@@ -118,34 +117,46 @@ void write_bounds_plot(const std::string& path, const std::vector<BoundSample>& 
   }
   canvas.line(kLeft, kTop, kLeft, kTop + plot_h, axis);
   canvas.line(kLeft, kTop + plot_h, kLeft + plot_w, kTop + plot_h, axis);
-  canvas.text("time [s]", kLeft + plot_w / 2, kHeight - 28, 13, 'c');
-  canvas.text(title, kLeft + plot_w / 2, 12, 15, 'c');
-
-  // Step functions: a bound holds from its event until the next one.
-  auto draw = [&](auto value, const Color& c) {
+  canvas.text(plot.x_label, kLeft + plot_w / 2, kHeight - 28, 13, 'c');
+  canvas.text(plot.y_label, 8, kTop - 30, 13);
+  canvas.text(plot.title, kLeft + plot_w / 2, 12, 15, 'c');
+  for (size_t k = 0; k < plot.series.size(); ++k) {
+    const Color& c = palette[k % 6];
     bool have = false;
     int px = 0, py = 0;
-    for (size_t i = 0; i < samples.size(); ++i) {
-      const double v = value(samples[i]);
-      if (!std::isfinite(v)) continue;
-      const int x = X(samples[i].time_s), y = Y(v);
+    for (const auto& [x, y] : plot.series[k].points) {
+      if (!std::isfinite(y)) continue;
+      const int sx = X(x), sy = Y(y);
       if (have) {
-        canvas.line(px, py, x, py, c, 2);
-        canvas.line(x, py, x, y, c, 2);
+        canvas.line(px, py, sx, py, c, 2);
+        canvas.line(sx, py, sx, sy, c, 2);
       }
       have = true;
-      px = x;
-      py = y;
+      px = sx;
+      py = sy;
     }
-    if (have) canvas.line(px, py, X(t_end), py, c, 2);
-  };
-  draw([](const BoundSample& s) { return s.upper_bound; }, red);
-  draw([](const BoundSample& s) { return s.lower_bound > 0 ? s.lower_bound : std::nan(""); }, blue);
-  canvas.line(kLeft + plot_w - 170, kTop + 14, kLeft + plot_w - 140, kTop + 14, red, 2);
-  canvas.text("upper bound", kLeft + plot_w - 132, kTop + 6, 12);
-  canvas.line(kLeft + plot_w - 170, kTop + 34, kLeft + plot_w - 140, kTop + 34, blue, 2);
-  canvas.text("lower bound", kLeft + plot_w - 132, kTop + 26, 12);
+    if (have) canvas.line(px, py, X(x_max), py, c, 2);
+    const int ly = kTop + 14 + 20 * static_cast<int>(k);
+    canvas.line(kLeft + plot_w - 200, ly, kLeft + plot_w - 170, ly, c, 2);
+    canvas.text(plot.series[k].name, kLeft + plot_w - 162, ly - 8, 12);
+  }
   canvas.save(path);
+}
+
+void write_bounds_plot(const std::string& path, const std::vector<BoundSample>& samples, double end_time_s,
+                       const std::string& title) {
+  StepPlot plot;
+  plot.title = title;
+  plot.x_label = "time [s]";
+  plot.y_label = "total path length";
+  plot.x_max = end_time_s;
+  StepSeries upper{"upper bound", {}}, lower{"lower bound", {}};
+  for (const auto& s : samples) {
+    upper.points.push_back({s.time_s, s.upper_bound});
+    lower.points.push_back({s.time_s, s.lower_bound > 0 ? s.lower_bound : std::nan("")});
+  }
+  plot.series = {upper, lower};
+  write_step_plot(path, plot);
 }
 
 }  // namespace embed::io

@@ -1,11 +1,29 @@
 #pragma once
-// A PNG line plot of the global upper and lower bounds over time (the
-// paper's Fig. 7). Drawn into an image without a render window, so it needs
-// no X server.
+// PNG step plots: bounds over time (the paper's Fig. 7), and ablation curves
+// (Fig. 12). Drawn into an image without a render window, so no X server is
+// needed.
+#include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace embed::io {
+
+/// A step function: each y holds from its x until the next point's x, the
+/// last one until the right end of the plot. Non-finite y values are skipped.
+struct StepSeries {
+  std::string name;
+  std::vector<std::pair<double, double>> points;
+};
+
+struct StepPlot {
+  std::string title, x_label, y_label;
+  double x_max = 1;
+  std::vector<StepSeries> series;  ///< drawn in distinct colours, with a legend
+};
+
+/// @throw std::runtime_error when the file cannot be written
+void write_step_plot(const std::string& path, const StepPlot& plot);
 
 struct BoundSample {
   double time_s;
@@ -13,8 +31,7 @@ struct BoundSample {
   double lower_bound;
 };
 
-/// Writes a plot of both bounds as step functions over [0, end_time_s].
-/// @throw std::runtime_error when the file cannot be written
+/// Upper and lower bound over [0, end_time_s].
 void write_bounds_plot(const std::string& path, const std::vector<BoundSample>& samples, double end_time_s,
                        const std::string& title);
 
