@@ -70,6 +70,7 @@ Json topology_json(const embed::SurfaceTopology& t) {
 /// What either kind of run produced, for printing and the report.
 struct Outcome {
   bool complete = false;
+  bool timed_out = false;
   bool invalid_patches = false;
   double cost = 0;
   double seconds = 0;
@@ -207,7 +208,7 @@ int main(int argc, char** argv) {
       const embed::BranchAndBoundResult r = embed::branch_and_bound(embedding, bnb);
       if (!quiet && tty) std::cerr << '\n';
       outcome.complete = r.complete;
-      outcome.invalid_patches = false;
+      outcome.timed_out = r.timed_out;
       outcome.cost = r.cost;
       outcome.seconds = r.seconds;
       events = r.events;
@@ -336,9 +337,14 @@ int main(int argc, char** argv) {
       return kNoEmbedding;
     }
     if (!outcome.complete) {
-      std::cerr << "error: no complete embedding: " << outcome.missing_edges.size() << " layout edges are blocked";
-      if (algo_name != "bnb") std::cerr << " (try --algo bnb or kraevoy)";
-      std::cerr << '\n';
+      if (algo_name != "bnb")
+        std::cerr << "error: no complete embedding: " << outcome.missing_edges.size()
+                  << " layout edges are blocked (try --algo bnb)\n";
+      else if (outcome.timed_out)
+        std::cerr << "error: no complete embedding found within the time limit\n";
+      else
+        std::cerr << "error: no insertion order gives a valid embedding (edges blocked, or the target boundary "
+                     "inside a layout face): check the landmarks and the layout's orientation\n";
       return kNoEmbedding;
     }
     if (!patch_problems.empty()) {

@@ -2,6 +2,7 @@
 
 #include "embed/conflicts.hpp"
 #include "embed/patches.hpp"
+#include "disjoint_sets.hpp"
 #include "embed/path_search.hpp"
 
 #include <algorithm>
@@ -29,21 +30,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-struct DisjointSets {
-  std::vector<int> parent;
-  explicit DisjointSets(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  bool unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return false;
-    parent[a] = b;
-    return true;
-  }
-};
+using detail::DisjointSets;
 
 /// Praun's vertex-repulsive metric: steps near a landmark other than the
 /// path's own endpoints get longer, so paths keep clear of landmarks they

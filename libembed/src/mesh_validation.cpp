@@ -1,6 +1,7 @@
 #include "embed/mesh_validation.hpp"
 
 #include "embed/errors.hpp"
+#include "disjoint_sets.hpp"
 #include "embed/polygon_soup.hpp"
 
 #include <algorithm>
@@ -25,15 +26,7 @@ std::uint64_t key(int a, int b) {
   throw InputError(soup.source + ": " + what + ": " + problem);
 }
 
-struct DisjointSets {
-  std::vector<int> parent;
-  explicit DisjointSets(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(int a, int b) { parent[find(a)] = find(b); }
-};
+using detail::DisjointSets;
 
 }  // namespace
 

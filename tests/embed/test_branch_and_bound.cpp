@@ -5,6 +5,7 @@
 #include "embed/problem.hpp"
 #include "embed/shapes.hpp"
 #include "invariants.hpp"
+#include "test_util.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -197,13 +198,7 @@ TEST_CASE("branch_and_bound: a conflict-free root is optimal at once", "[bnb]") 
   // The cube at its own positions: the root's candidates do not conflict.
   const PolygonSoup sphere = shapes::icosphere(8);
   const PolygonSoup cube = shapes::cube_layout();
-  Case c{RefinableMesh(sphere), make_layout_mesh(cube), {}};
-  for (const auto& q : cube.points) {
-    int best = 0;
-    for (int v = 0; v < c.target.num_vertices(); ++v)
-      if ((c.target.position(v) - q).norm() < (c.target.position(best) - q).norm()) best = v;
-    c.landmarks.push_back(best);
-  }
+  const Case c{RefinableMesh(sphere), make_layout_mesh(cube), nearest_vertices(sphere, cube)};
   BranchAndBoundSettings s;
   s.greedy_init = false;
   s.threads = 1;

@@ -2,6 +2,7 @@
 #include "embed/layout.hpp"
 #include "embed/shapes.hpp"
 #include "invariants.hpp"
+#include "test_util.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -14,16 +15,6 @@ using namespace embed::testing;
 
 namespace {
 
-std::vector<int> nearest_vertices(const PolygonSoup& target, const PolygonSoup& layout) {
-  std::vector<int> out;
-  for (const auto& q : layout.points) {
-    int best = 0;
-    for (int v = 0; v < static_cast<int>(target.points.size()); ++v)
-      if ((target.points[v] - q).norm() < (target.points[best] - q).norm()) best = v;
-    out.push_back(best);
-  }
-  return out;
-}
 
 bool has_conflict(const ConflictSet& c, int a, int b, ConflictKind kind) {
   return std::any_of(c.conflicts.begin(), c.conflicts.end(), [&](const Conflict& x) {

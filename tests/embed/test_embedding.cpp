@@ -8,6 +8,7 @@
 #include "embed/problem.hpp"
 #include "embed/shapes.hpp"
 #include "invariants.hpp"
+#include "test_util.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -22,17 +23,6 @@ namespace {
 const GreedyAlgorithm kAllGreedy[] = {GreedyAlgorithm::ShortestFirst, GreedyAlgorithm::Praun,
                                       GreedyAlgorithm::Kraevoy, GreedyAlgorithm::Schreiner};
 
-/// Each layout vertex on the nearest target vertex (no duplicates expected).
-std::vector<int> nearest_vertices(const PolygonSoup& target, const PolygonSoup& layout) {
-  std::vector<int> out;
-  for (const auto& q : layout.points) {
-    int best = 0;
-    for (int v = 0; v < static_cast<int>(target.points.size()); ++v)
-      if ((target.points[v] - q).norm() < (target.points[best] - q).norm()) best = v;
-    out.push_back(best);
-  }
-  return out;
-}
 
 void require_valid_complete(const Embedding& embedding, bool layout_is_disk = false) {
   REQUIRE(embedding.is_complete());

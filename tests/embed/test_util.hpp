@@ -6,6 +6,7 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <vector>
 
 namespace embed::testing {
 
@@ -49,6 +50,19 @@ inline std::string write_text(const std::string& path, const std::string& text) 
 inline std::string shared_data(const std::string& relative) {
   const std::filesystem::path p = std::filesystem::path(LE_SHARED_DATA) / relative;
   return std::filesystem::exists(p) ? p.string() : std::string();
+}
+
+/// Each layout vertex on the nearest target vertex, by brute force (an
+/// independent check of landmark snapping, and a way to place landmarks).
+inline std::vector<int> nearest_vertices(const PolygonSoup& target, const PolygonSoup& layout) {
+  std::vector<int> out;
+  for (const auto& q : layout.points) {
+    int best = 0;
+    for (int v = 0; v < static_cast<int>(target.points.size()); ++v)
+      if ((target.points[v] - q).norm() < (target.points[best] - q).norm()) best = v;
+    out.push_back(best);
+  }
+  return out;
 }
 
 }  // namespace embed::testing

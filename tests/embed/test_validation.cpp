@@ -100,6 +100,36 @@ TEST_CASE("validate_target: refuses two boundary loops", "[validation]") {
   require_refused(s, "2 boundary loops");
 }
 
+TEST_CASE("validate_target: a third face on an edge is non-manifold whatever the face order", "[validation]") {
+  // Faces 0 and 1 share edge (0, 1) in the same direction; face 2 is the
+  // third on it. Reported as a non-manifold edge, not as a flipped face.
+  PolygonSoup s;
+  s.source = "fan.obj";
+  s.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, -1, 0}};
+  s.faces = {{0, 1, 2}, {0, 1, 3}, {1, 0, 4}};
+  require_refused(s, "non-manifold edge (0, 1)");
+}
+
+TEST_CASE("validate_target: refuses two faces on the same corners", "[validation]") {
+  PolygonSoup pillow;
+  pillow.source = "pillow.obj";
+  pillow.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  pillow.faces = {{0, 1, 2}, {0, 2, 1}};
+  require_refused(pillow, "have the same corners");
+}
+
+TEST_CASE("validate_target: judges degeneracy independently of scale", "[validation]") {
+  for (double scale : {1e-200, 1e-6, 1e6, 1e90}) {
+    PolygonSoup s = shapes::icosphere(2);
+    for (auto& p : s.points) p *= scale;
+    INFO("scale " << scale);
+    REQUIRE_NOTHROW(validate_target(s));
+  }
+  PolygonSoup huge = shapes::icosphere(2);
+  huge.points[7].x() = 1e300;
+  REQUIRE_THROWS_WITH(validate_target(huge), Contains("vertex 7"));
+}
+
 TEST_CASE("validate_target: refuses inconsistent orientation", "[validation]") {
   PolygonSoup s = shapes::icosphere(2);
   std::reverse(s.faces[5].begin(), s.faces[5].end());
@@ -199,8 +229,20 @@ TEST_CASE("load_problem: refuses bad landmark files", "[validation]") {
     REQUIRE_THROWS_WITH(load_problem(files.options(path)), Contains("line 3"));
   }
   SECTION("all three forms are read") {
-    const auto path = write_text(dir.file("mixed.txt"), "# comment\n1\nlk 2\n3 0.1 0.2 0.3\n\n4\n");
+    const auto path = write_text(dir.file("mixed.txt"), "# comment\n1\nlk 2\n3 0.1 0.2 0.3\n\n4 # the last\n");
     REQUIRE(load_problem(files.options(path)).landmarks == std::vector<int>{1, 2, 3, 4});
+  }
+  SECTION("coordinates of 'id x y z' are not read") {
+    const auto path = write_text(dir.file("vts.txt"), "1 nan nan nan\n2 0 0 0\n3 a b c\n4 1 2 3\n");
+    REQUIRE(load_problem(files.options(path)).landmarks == std::vector<int>{1, 2, 3, 4});
+  }
+  SECTION("a directory") {
+    std::filesystem::create_directories(dir.file("lmdir"));
+    REQUIRE_THROWS_WITH(load_problem(files.options(dir.file("lmdir"))), Contains("is a directory"));
+  }
+  SECTION("binary junk is quoted safely") {
+    const auto path = write_text(dir.file("junk.txt"), std::string("ab\x01\x02" "cd\n"));
+    REQUIRE_THROWS_WITH(load_problem(files.options(path)), Contains("'ab??cd'"));
   }
 }
 

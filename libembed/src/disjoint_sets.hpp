@@ -1,0 +1,28 @@
+#pragma once
+// Union-find over 0..n-1 (private to libembed).
+#include <numeric>
+#include <vector>
+
+namespace embed::detail {
+
+class DisjointSets {
+public:
+  explicit DisjointSets(int n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+  int find(int x) {
+    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+    return x;
+  }
+  /// Joins the sets of a and b; false if they were one set already.
+  bool unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return false;
+    parent_[a] = b;
+    return true;
+  }
+
+private:
+  std::vector<int> parent_;
+};
+
+}  // namespace embed::detail
