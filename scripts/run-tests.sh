@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
-# The whole test suite: installs dependencies, builds, runs every test with
-# ctest; then builds once more with AddressSanitizer and
+# The whole test suite: installs dependencies (and the npm glTF validator),
+# builds, runs every test with ctest; then builds once more with AddressSanitizer and
 # UndefinedBehaviorSanitizer and runs the suite again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
+# The Khronos glTF validator, for the test that checks our .glb files.
+if command -v npm >/dev/null && [ ! -d build/node_modules/gltf-validator ]; then
+  npm install --silent --no-audit --no-fund --prefix build gltf-validator@2.0.0-dev.3.10 >/dev/null
+fi
 scripts/build.sh build
 (cd build && ctest --output-on-failure -j "$(nproc)")
 scripts/build.sh build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLE_SANITIZE=ON

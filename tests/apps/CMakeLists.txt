@@ -7,3 +7,14 @@ target_compile_definitions(test_apps PRIVATE
   EMBED_EXE="$<TARGET_FILE:embed_app>")
 add_dependencies(test_apps embed_app)
 catch_discover_tests(test_apps)
+
+# The Khronos glTF validator (npm package installed by scripts/run-tests.sh).
+find_program(NODE_EXECUTABLE node)
+set(LE_GLTF_VALIDATOR_MODULES "${PROJECT_BINARY_DIR}/node_modules")
+if(NODE_EXECUTABLE AND EXISTS "${LE_GLTF_VALIDATOR_MODULES}/gltf-validator")
+  add_test(NAME "embed: glb passes the Khronos glTF validator"
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_validator.sh $<TARGET_FILE:embed_app> ${PROJECT_SOURCE_DIR}
+                   ${LE_GLTF_VALIDATOR_MODULES})
+else()
+  message(STATUS "glTF validator not installed; its test is not registered (scripts/run-tests.sh installs it)")
+endif()
