@@ -157,7 +157,7 @@ TEST_CASE("branch_and_bound: ablation switches reach the same optimum", "[bnb]")
   }
 }
 
-TEST_CASE("branch_and_bound: reproducible for a thread count; threads agree on the optimum", "[bnb]") {
+TEST_CASE("branch_and_bound: reproducible for a thread count and the same optimum for any", "[bnb]") {
   const Case c = random_case(shapes::cube_layout(), 8, 2);
   BranchAndBoundSettings s;
   s.threads = 2;

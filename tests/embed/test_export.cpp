@@ -508,7 +508,7 @@ TEST_CASE("write_obj: bad index and unwritable path throw") {
 // ---------------------------------------------------------------------------
 // label_color
 
-TEST_CASE("label_color: deterministic, in range, grey for negative labels") {
+TEST_CASE("label_color: deterministic and in range and grey for negative labels") {
   const auto grey = embed::io::label_color(-1);
   CHECK(grey[0] == grey[1]);
   CHECK(grey[1] == grey[2]);
