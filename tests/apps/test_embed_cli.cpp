@@ -36,6 +36,11 @@ RunResult run(const std::string& args, const TempDir& dir) {
 }
 
 const std::string kExample = std::string(LE_SOURCE_DIR) + "/examples/fish/";
+nlohmann::json read_report(const std::string& out) {
+  std::ifstream in(fs::path(out) / "report.json");
+  return nlohmann::json::parse(in);
+}
+
 const char* kOutputs[] = {"paths.vtp", "patches.vtp", "embedding.glb", "refined.obj", "embedding.txt", "report.json"};
 
 }  // namespace
@@ -50,8 +55,7 @@ TEST_CASE("embed: writes every output for the bundled example", "[apps]") {
   // No staging directory is left behind.
   for (const auto& entry : fs::directory_iterator(dir.path())) REQUIRE(entry.path().filename().string()[0] != '.');
 
-  std::ifstream json_file(fs::path(out) / "report.json");
-  const auto report = nlohmann::json::parse(json_file);
+  const auto report = read_report(out);
   REQUIRE(report["algorithm"] == "kraevoy");
   REQUIRE(report["complete"] == true);
   double sum = 0;
@@ -148,8 +152,7 @@ TEST_CASE("embed: a blocked greedy order exits with 3 and reports it", "[apps]")
                      dir);
   INFO(r.output);
   REQUIRE(r.exit_code == 3);
-  std::ifstream json_file(fs::path(out) / "report.json");
-  const auto report = nlohmann::json::parse(json_file);
+  const auto report = read_report(out);
   REQUIRE(report["complete"] == false);
   REQUIRE_FALSE(report["missing_edges"].empty());
 }
@@ -160,8 +163,7 @@ TEST_CASE("embed: branch-and-bound reports bounds and writes their plot", "[apps
   const auto r = run(kExample + "fish_layout.obj " + kExample + "fish.obj --time-limit 3 --threads 1 --out " + out, dir);
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
-  std::ifstream json_file(fs::path(out) / "report.json");
-  const auto report = nlohmann::json::parse(json_file);
+  const auto report = read_report(out);
   REQUIRE(report["algorithm"] == "bnb");
   for (const char* key : {"cost", "lower_bound", "gap", "proven", "time_to_best_s", "nodes"}) REQUIRE(report.contains(key));
   REQUIRE(report["lower_bound"].get<double>() <= report["cost"].get<double>());

@@ -75,7 +75,7 @@ TEST_CASE("branch_and_bound: finds the exhaustive optimum over insertion orders"
     s.gap = 0;
     s.threads = 1;
     Embedding e(c.layout, c.target, c.landmarks);
-    const auto r = branch_and_bound(e, s);
+    const auto r = run(c, s, &e);
     REQUIRE(r.complete);
     REQUIRE(r.proven);
     REQUIRE(r.cost == Approx(optimum).epsilon(1e-6));
@@ -94,7 +94,7 @@ TEST_CASE("branch_and_bound: never worse than any greedy order, bounds consisten
     s.threads = 1;
     s.time_limit_s = 20;
     Embedding e(c.layout, c.target, c.landmarks);
-    const auto r = branch_and_bound(e, s);
+    const auto r = run(c, s, &e);
     REQUIRE(r.complete);
     for (auto algo : {GreedyAlgorithm::ShortestFirst, GreedyAlgorithm::Praun, GreedyAlgorithm::Kraevoy,
                       GreedyAlgorithm::Schreiner}) {
