@@ -36,23 +36,18 @@ std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_
       embedding.allowed_ring_nodes(layout.opposite_halfedge_handle(l_h));
 
   const size_t num_nodes = 2 * static_cast<size_t>(std::max(mesh.num_vertices(), mesh.num_edges())) + 2;
-  if (stamp_.size() < num_nodes) {
-    dist_.resize(num_nodes);
-    parent_.resize(num_nodes);
-    stamp_.resize(num_nodes, 0);
-    closed_stamp_.resize(num_nodes, 0);
-  }
+  if (nodes_.size() < num_nodes) nodes_.resize(num_nodes);
   if (++query_ == 0) {  // wrapped: forget all stamps
-    std::fill(stamp_.begin(), stamp_.end(), 0);
-    std::fill(closed_stamp_.begin(), closed_stamp_.end(), 0);
+    std::fill(nodes_.begin(), nodes_.end(), NodeState{});
     query_ = 1;
   }
   const Eigen::Vector3d goal_pos = mesh.position(t_t);
   heap_.clear();
   auto push = [&](int node, const Eigen::Vector3d& pos, double g, int parent) {
-    dist_[node] = g;
-    parent_[node] = parent;
-    stamp_[node] = query_;
+    NodeState& n = nodes_[node];
+    n.dist = g;
+    n.parent = parent;
+    n.reached = query_;
     heap_.push_back({g + (pos - goal_pos).norm(), node});
     std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
   };
@@ -65,24 +60,25 @@ std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_
       return;
     }
     if (u == source && !contains(leave_through, w)) return;
-    if (closed_stamp_[w] == query_) return;
+    const NodeState& n = nodes_[w];
+    if (n.closed == query_) return;
     const Eigen::Vector3d w_pos = embedding.node_position(w);
     double step = (w_pos - u_pos).norm();
     if (weight) step *= weight->factor(embedding, w, t_s, t_t);
-    const double g = dist_[u] + step;
-    if (stamp_[w] != query_ || g < dist_[w]) push(w, w_pos, g, u);
+    const double g = nodes_[u].dist + step;
+    if (n.reached != query_ || g < n.dist) push(w, w_pos, g, u);
   };
 
   while (!heap_.empty()) {
     std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
     const int u = heap_.back().node;
     heap_.pop_back();
-    if (closed_stamp_[u] == query_) continue;
-    closed_stamp_[u] = query_;
+    if (nodes_[u].closed == query_) continue;
+    nodes_[u].closed = query_;
     ++settled_;
     if (u == goal) {
       VirtualPath path;
-      for (int x = goal; x != -1; x = parent_[x]) path.nodes.push_back(x);
+      for (int x = goal; x != -1; x = nodes_[x].parent) path.nodes.push_back(x);
       std::reverse(path.nodes.begin(), path.nodes.end());
       for (size_t i = 0; i + 1 < path.nodes.size(); ++i)
         path.length += (embedding.node_position(path.nodes[i + 1]) -

@@ -37,10 +37,15 @@ private:
     int node;
     bool operator>(const HeapEntry& o) const { return f > o.f || (f == o.f && node > o.node); }
   };
-  std::vector<double> dist_;
-  std::vector<int> parent_;
-  std::vector<unsigned> stamp_;
-  std::vector<unsigned> closed_stamp_;
+  /// Search state of one virtual node, valid for the query whose number the
+  /// stamps hold (so nothing is cleared between queries). One struct per
+  /// node keeps a relaxation to one cache line.
+  struct NodeState {
+    double dist = 0;
+    int parent = -1;
+    unsigned reached = 0, closed = 0;
+  };
+  std::vector<NodeState> nodes_;
   std::vector<HeapEntry> heap_;
   unsigned query_ = 0;
   long long settled_ = 0;
