@@ -133,36 +133,14 @@ bool Embedding::is_valid_path(int l_e, const VirtualPath& path) const {
   if (!contains(allowed_ring_nodes(l_h), n[1])) return false;
   if (!contains(allowed_ring_nodes(layout_->opposite_halfedge_handle(l_h)), n[n.size() - 2]))
     return false;
-  // Consecutive nodes must be neighbours in the virtual graph of this mesh.
+  // Consecutive nodes must be neighbours in the virtual graph of this mesh:
+  // an edge between two vertices, otherwise a face both lie on.
   for (size_t i = 0; i + 1 < n.size(); ++i) {
     const int a = n[i], b = n[i + 1];
-    if (VirtualNode::is_vertex(a) && VirtualNode::is_vertex(b)) {
-      if (mesh_.find_halfedge(VirtualNode::index(a), VirtualNode::index(b)) == RefinableMesh::kInvalid)
-        return false;
-      continue;
-    }
-    if (!VirtualNode::is_vertex(a) && !VirtualNode::is_vertex(b)) {
-      // Two midpoints: the edges must share a face.
-      const int ea = VirtualNode::index(a), eb = VirtualNode::index(b);
-      bool shared = false;
-      for (int side = 0; side < 2 && !shared; ++side) {
-        const int h = RefinableMesh::halfedge_of(ea, side);
-        if (mesh_.is_boundary_halfedge(h)) continue;
-        shared = RefinableMesh::edge_of(mesh_.next(h)) == eb ||
-                 RefinableMesh::edge_of(mesh_.prev(h)) == eb;
-      }
-      if (!shared || ea == eb) return false;
-      continue;
-    }
-    // Vertex and midpoint: the vertex must be opposite the edge in one of its faces.
-    const int v = VirtualNode::index(VirtualNode::is_vertex(a) ? a : b);
-    const int e = VirtualNode::index(VirtualNode::is_vertex(a) ? b : a);
-    bool opposite = false;
-    for (int side = 0; side < 2 && !opposite; ++side) {
-      const int h = RefinableMesh::halfedge_of(e, side);
-      opposite = !mesh_.is_boundary_halfedge(h) && mesh_.to_vertex(mesh_.next(h)) == v;
-    }
-    if (!opposite) return false;
+    const bool along_edge = VirtualNode::is_vertex(a) && VirtualNode::is_vertex(b);
+    if (along_edge ? mesh_.find_halfedge(VirtualNode::index(a), VirtualNode::index(b)) == RefinableMesh::kInvalid
+                   : step_face(a, b) == RefinableMesh::kInvalid)
+      return false;
   }
   return !crosses_itself(path);
 }
