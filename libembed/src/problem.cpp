@@ -3,6 +3,7 @@
 #include "embed/errors.hpp"
 #include "embed/landmarks.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -114,13 +115,24 @@ Problem load_problem(const ProblemOptions& options) {
     if (options.fit_layout_to_target) layout_points = fit_to_target(layout_points, problem.target);
     const SnappedLandmarks snapped = snap_landmarks(layout_points, problem.target);
     problem.landmarks = snapped.target_vertices;
+    // One warning for all far moves, naming the worst few: a layout modelled
+    // off the surface moves many vertices, and a page of lines helps no one.
     const double diagonal = target_box.diagonal();
+    std::vector<int> far;
     for (int l_v = 0; l_v < num_layout_vertices; ++l_v)
-      if (snapped.distances[l_v] > options.far_snap_fraction * diagonal)
-        problem.warnings.push_back("layout vertex " + std::to_string(l_v) + " moved " +
-                                   fixed(100 * snapped.distances[l_v] / diagonal, 1) +
-                                   "% of the target's bounding-box diagonal to target vertex " +
-                                   std::to_string(snapped.target_vertices[l_v]));
+      if (snapped.distances[l_v] > options.far_snap_fraction * diagonal) far.push_back(l_v);
+    std::sort(far.begin(), far.end(), [&](int a, int b) { return snapped.distances[a] > snapped.distances[b]; });
+    if (!far.empty()) {
+      std::string worst;
+      for (size_t k = 0; k < std::min<size_t>(far.size(), 5); ++k)
+        worst += (k ? ", " : "") + std::to_string(far[k]) + " (" +
+                 fixed(100 * snapped.distances[far[k]] / diagonal, 1) + "% to target vertex " +
+                 std::to_string(snapped.target_vertices[far[k]]) + ")";
+      problem.warnings.push_back(std::to_string(far.size()) + " layout vertices moved more than " +
+                                 fixed(100 * options.far_snap_fraction, 0) +
+                                 "% of the target's bounding-box diagonal to their landmarks; farthest: " + worst +
+                                 (far.size() > 5 ? ", ..." : ""));
+    }
   }
 
   problem.opposed_area_fraction = opposed_area_fraction(problem.layout, problem.target, problem.landmarks);
