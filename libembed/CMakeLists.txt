@@ -1,6 +1,10 @@
 # Core algorithms: no rendering or file-format dependencies beyond reading meshes.
 add_library(embed
   src/read_polygon_soup.cpp
+  src/read_obj.cpp
+  src/read_off.cpp
+  src/read_ply.cpp
+  src/read_stl.cpp
   src/mesh_validation.cpp
   src/refinable_mesh.cpp
   src/layout.cpp
