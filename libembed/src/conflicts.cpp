@@ -33,23 +33,52 @@ CandidatePaths compute_candidates(const Embedding& embedding, PathSearch& search
 
 std::vector<int> stale_candidates(const Embedding& embedding, const CandidatePaths& candidates,
                                   int inserted_l_edge) {
-  // An edge split by the insertion keeps its index for one of its halves, so
-  // its midpoint node now names another point: candidates through it are stale.
+  // A candidate can only have become invalid near the inserted path: through
+  // a node the path now occupies, a step in a triangle the path crossed or
+  // split (all such steps have a node in the one-rings of the path's
+  // vertices), a midpoint of an edge the path split (the edge keeps its index
+  // for one half, so the node now names another point), or a sector change
+  // at a shared landmark. Only those candidates are checked in full.
+  const RefinableMesh& mesh = embedding.mesh();
   std::vector<int> split_nodes;
   for (int node : embedding.last_insertion().path.nodes)
     if (!VirtualNode::is_vertex(node)) split_nodes.push_back(node);
   std::sort(split_nodes.begin(), split_nodes.end());
-  auto uses_split_node = [&](const VirtualPath& p) {
-    return std::any_of(p.nodes.begin(), p.nodes.end(), [&](int node) {
-      return std::binary_search(split_nodes.begin(), split_nodes.end(), node);
-    });
+  std::vector<int> near = split_nodes;
+  for (int v : embedding.path(inserted_l_edge)) {
+    near.push_back(VirtualNode::of_vertex(v));
+    const int start = mesh.out_halfedge(v);
+    int h = start;
+    do {
+      near.push_back(VirtualNode::of_vertex(mesh.to_vertex(h)));
+      near.push_back(VirtualNode::of_edge(RefinableMesh::edge_of(h)));
+      if (!mesh.is_boundary_halfedge(h)) near.push_back(VirtualNode::of_edge(RefinableMesh::edge_of(mesh.next(h))));
+      h = mesh.cw_rotated(h);
+    } while (h != start);
+  }
+  std::sort(near.begin(), near.end());
+  near.erase(std::unique(near.begin(), near.end()), near.end());
+  const LayoutMesh& layout = embedding.layout();
+  auto endpoints = [&](int l_e) {
+    const auto h = layout.halfedge_handle(layout.edge_handle(l_e), 0);
+    return std::pair<int, int>(layout.from_vertex_handle(h).idx(), layout.to_vertex_handle(h).idx());
   };
+  const auto [ia, ib] = endpoints(inserted_l_edge);
   std::vector<int> stale;
   for (int l_e = 0; l_e < static_cast<int>(candidates.paths.size()); ++l_e) {
     const auto& p = candidates.paths[l_e];
     // Embedded edges have no candidate; blocked ones stay blocked.
     if (l_e == inserted_l_edge || !p) continue;
-    if (uses_split_node(*p) || !embedding.is_valid_path(l_e, *p)) stale.push_back(l_e);
+    const auto [a, b] = endpoints(l_e);
+    const bool shares_landmark = a == ia || a == ib || b == ia || b == ib;
+    const bool passes_near = std::any_of(p->nodes.begin(), p->nodes.end(), [&](int node) {
+      return std::binary_search(near.begin(), near.end(), node);
+    });
+    if (!shares_landmark && !passes_near) continue;
+    const bool uses_split_node = std::any_of(p->nodes.begin(), p->nodes.end(), [&](int node) {
+      return std::binary_search(split_nodes.begin(), split_nodes.end(), node);
+    });
+    if (uses_split_node || !embedding.is_valid_path(l_e, *p)) stale.push_back(l_e);
   }
   return stale;
 }

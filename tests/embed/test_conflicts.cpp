@@ -199,3 +199,55 @@ TEST_CASE("update_candidates: kept candidates stay exact and near-shortest", "[c
   }
   REQUIRE(kept > 100);
 }
+
+TEST_CASE("stale_candidates: the local filter misses no invalidated candidate", "[conflicts]") {
+  // Brute force: every candidate that uses a midpoint the insertion split,
+  // or is no longer a valid path, must be reported.
+  const PolygonSoup sphere = shapes::icosphere(8);
+  const PolygonSoup icosahedron = [] {
+    PolygonSoup s = shapes::icosphere(1);
+    s.source = "icosahedron";
+    return s;
+  }();
+  int checked = 0, stale_total = 0;
+  for (const PolygonSoup* layout_soup : {&icosahedron}) {
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      const LayoutMesh layout = make_layout_mesh(*layout_soup);
+      const int n = static_cast<int>(layout.n_edges());
+      Embedding e(layout, RefinableMesh(sphere),
+                  shapes::random_vertices(static_cast<int>(layout_soup->points.size()),
+                                          static_cast<int>(sphere.points.size()), seed));
+      PathSearch search;
+      CandidatePaths c = compute_candidates(e, search);
+      for (int step = 0; step < n; ++step) {
+        int next = -1;
+        for (int l = 0; l < n && next < 0; ++l)
+          if (c.paths[l]) next = (l * 7 + step) % n;  // vary the order a little
+        if (next < 0 || !c.paths[next]) {
+          for (int l = 0; l < n; ++l)
+            if (c.paths[l]) next = l;
+        }
+        if (next < 0 || !c.paths[next]) break;
+        e.insert_path(next, *c.paths[next]);
+        std::vector<int> split;
+        for (int node : e.last_insertion().path.nodes)
+          if (!VirtualNode::is_vertex(node)) split.push_back(node);
+        std::vector<int> expected;
+        for (int l = 0; l < n; ++l) {
+          if (l == next || !c.paths[l]) continue;
+          const auto& nodes = c.paths[l]->nodes;
+          const bool uses_split = std::any_of(nodes.begin(), nodes.end(), [&](int x) {
+            return std::find(split.begin(), split.end(), x) != split.end();
+          });
+          if (uses_split || !e.is_valid_path(l, *c.paths[l])) expected.push_back(l);
+        }
+        REQUIRE(stale_candidates(e, c, next) == expected);
+        ++checked;
+        stale_total += static_cast<int>(expected.size());
+        update_candidates(e, search, c, next);
+      }
+    }
+  }
+  REQUIRE(checked > 50);
+  REQUIRE(stale_total > 10);
+}
