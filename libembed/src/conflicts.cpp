@@ -136,7 +136,6 @@ ConflictSet find_conflicts(const Embedding& embedding, const CandidatePaths& can
   const LayoutMesh& layout = embedding.layout();
   const int n = embedding.num_layout_edges();
   ConflictSet result;
-  result.partners.resize(n);
   result.is_conflicting.assign(n, 0);
   auto add = [&](int a, int b, ConflictKind kind) {
     if (a == b) return;
@@ -259,11 +258,7 @@ ConflictSet find_conflicts(const Embedding& embedding, const CandidatePaths& can
                                        return x.l_edge_a == y.l_edge_a && x.l_edge_b == y.l_edge_b;
                                      }),
                          result.conflicts.end());
-  for (const auto& c : result.conflicts) {
-    result.partners[c.l_edge_a].push_back(c.l_edge_b);
-    result.partners[c.l_edge_b].push_back(c.l_edge_a);
-    result.is_conflicting[c.l_edge_a] = result.is_conflicting[c.l_edge_b] = 1;
-  }
+  for (const auto& c : result.conflicts) result.is_conflicting[c.l_edge_a] = result.is_conflicting[c.l_edge_b] = 1;
   return result;
 }
 

@@ -45,9 +45,8 @@ struct Conflict {
 
 /// Conflict graph over layout edges.
 struct ConflictSet {
-  std::vector<Conflict> conflicts;
-  std::vector<std::vector<int>> partners;  ///< per layout edge, edges it conflicts with
-  std::vector<char> is_conflicting;        ///< per layout edge: in C(s)
+  std::vector<Conflict> conflicts;   ///< each conflicting pair once, a < b
+  std::vector<char> is_conflicting;  ///< per layout edge: in C(s)
   int num_conflicting() const;
 };
 
