@@ -169,6 +169,7 @@ void parallel_for(std::vector<Worker>& workers, size_t n, Fn fn) {
 /// A child being made: the edge, its hash and the candidates its insertion
 /// made stale, with their recomputed paths.
 struct ChildDraft {
+  size_t source;  ///< index of the parent in the expanded batch
   int l_edge;
   std::uint64_t hash;
   std::vector<int> stale;
@@ -187,7 +188,7 @@ private:
   double remaining() const { return settings_.time_limit_s - elapsed(); }
   void run_greedy();
   void make_root(Worker& worker);
-  Expansion expand(std::vector<Worker>& workers, int state_id) const;
+  std::vector<Expansion> expand(std::vector<Worker>& workers, const std::vector<int>& batch) const;
   void finish_child(Worker& worker, int parent, const CandidatePaths& parent_candidates, const ChildDraft& draft,
                     Expansion& out) const;
   std::optional<Solution> complete_with_candidates(Worker& worker, CandidatePaths candidates) const;
@@ -312,49 +313,59 @@ void BranchAndBound::finish_child(Worker& worker, int parent, const CandidatePat
   out.children.push_back(std::move(child));
 }
 
-Expansion BranchAndBound::expand(std::vector<Worker>& workers, int state_id) const {
-  Worker& first = workers[0];
-  first.move_to(state_id);
-  const CandidatePaths candidates = first.candidates();
-  const ConflictSet conflicts = find_conflicts(first.embedding(), candidates);
-  Expansion out;
-  std::vector<ChildDraft> drafts;
-  for (int l_e = 0; l_e < first.embedding().num_layout_edges(); ++l_e) {
-    if (first.embedding().is_embedded(l_e) || !candidates.paths[l_e]) continue;
-    if (settings_.delay_nonconflicting && !conflicts.is_conflicting[l_e]) continue;
-    // Known embeddings are skipped before any search; the set is only
-    // written between expansions.
-    const std::uint64_t hash = states_[state_id].hash + edge_hash(first.embedding(), l_e, *candidates.paths[l_e]);
-    if (settings_.hashing && seen_.count(hash)) {
-      ++out.duplicates;
-      continue;
+std::vector<Expansion> BranchAndBound::expand(std::vector<Worker>& workers, const std::vector<int>& batch) const {
+  // Each state's candidates and conflicts, and the children to make.
+  std::vector<CandidatePaths> candidates(batch.size());
+  std::vector<std::vector<ChildDraft>> drafts_of(batch.size());
+  std::vector<Expansion> out(batch.size());
+  parallel_for(workers, batch.size(), [&](Worker& w, size_t b) {
+    const int state_id = batch[b];
+    w.move_to(state_id);
+    candidates[b] = w.candidates();
+    const ConflictSet conflicts = find_conflicts(w.embedding(), candidates[b]);
+    for (int l_e = 0; l_e < w.embedding().num_layout_edges(); ++l_e) {
+      if (w.embedding().is_embedded(l_e) || !candidates[b].paths[l_e]) continue;
+      if (settings_.delay_nonconflicting && !conflicts.is_conflicting[l_e]) continue;
+      // Known embeddings are skipped before any search; the set is only
+      // written between expansions.
+      const std::uint64_t hash = states_[state_id].hash + edge_hash(w.embedding(), l_e, *candidates[b].paths[l_e]);
+      if (settings_.hashing && seen_.count(hash)) {
+        ++out[b].duplicates;
+        continue;
+      }
+      drafts_of[b].push_back({b, l_e, hash, {}, {}});
     }
-    drafts.push_back({l_e, hash, {}, {}});
-  }
+  });
+  std::vector<ChildDraft> drafts;
+  for (auto& d : drafts_of) drafts.insert(drafts.end(), d.begin(), d.end());
+  auto at_child = [&](Worker& w, const ChildDraft& d) {
+    w.move_to_child(batch[d.source], d.l_edge, *candidates[d.source].paths[d.l_edge]);
+  };
   // Which candidates each child makes stale.
   parallel_for(workers, drafts.size(), [&](Worker& w, size_t i) {
     ChildDraft& d = drafts[i];
-    w.move_to_child(state_id, d.l_edge, *candidates.paths[d.l_edge]);
-    d.stale = stale_candidates(w.embedding(), candidates, d.l_edge);
+    at_child(w, d);
+    d.stale = stale_candidates(w.embedding(), candidates[d.source], d.l_edge);
     d.fresh.resize(d.stale.size());
   });
-  // The searches, all children's together, spread over the workers: one
-  // state's children alone are too few and too uneven to share out. The
-  // search does not depend on the thread count.
+  // The searches of all children together, spread over the workers: one
+  // state's children alone are too few and too uneven to share out.
   std::vector<std::pair<size_t, size_t>> searches;
   for (size_t c = 0; c < drafts.size(); ++c)
     for (size_t k = 0; k < drafts[c].stale.size(); ++k) searches.push_back({c, k});
   parallel_for(workers, searches.size(), [&](Worker& w, size_t i) {
     ChildDraft& d = drafts[searches[i].first];
-    w.move_to_child(state_id, d.l_edge, *candidates.paths[d.l_edge]);
+    at_child(w, d);
     d.fresh[searches[i].second] = w.search().shortest_path(w.embedding(), d.stale[searches[i].second]);
   });
   std::vector<Expansion> per_child(drafts.size());
-  parallel_for(workers, drafts.size(),
-               [&](Worker& w, size_t i) { finish_child(w, state_id, candidates, drafts[i], per_child[i]); });
-  for (auto& part : per_child) {
-    for (auto& c : part.children) out.children.push_back(std::move(c));
-    for (auto& x : part.solutions) out.solutions.push_back(std::move(x));
+  parallel_for(workers, drafts.size(), [&](Worker& w, size_t i) {
+    finish_child(w, batch[drafts[i].source], candidates[drafts[i].source], drafts[i], per_child[i]);
+  });
+  for (size_t i = 0; i < drafts.size(); ++i) {
+    Expansion& e = out[drafts[i].source];
+    for (auto& c : per_child[i].children) e.children.push_back(std::move(c));
+    for (auto& x : per_child[i].solutions) e.solutions.push_back(std::move(x));
   }
   return out;
 }
@@ -456,29 +467,40 @@ BranchAndBoundResult BranchAndBound::run() {
   note_bounds();
 
   double last_progress = elapsed();
+  std::vector<int> batch;
   while (!queue_.empty()) {
     if (remaining() <= 0) {
       result_.timed_out = true;
       break;
     }
     if (upper_bound_ < kInfinity && (upper_bound_ - global_lower_bound()) <= settings_.gap * upper_bound_) break;
-    const QueueEntry top = queue_.top();
-    queue_.pop();
-    queued_lower_bounds_.erase(queued_lower_bounds_.find(top.lower_bound));
-    SearchState& state = states_[top.id];
-    state.expanded = true;
-    // States the incumbent has overtaken since they were queued are pruned.
-    if (state.lower_bound >= (1 - settings_.gap) * upper_bound_) {
-      if (state.lower_bound < upper_bound_) pruned_lower_bound_ = std::min(pruned_lower_bound_, state.lower_bound);
-      release(top.id);
-      continue;
+    // One state per thread; states the incumbent has overtaken since they
+    // were queued are pruned.
+    batch.clear();
+    while (!queue_.empty() && static_cast<int>(batch.size()) < threads) {
+      const QueueEntry top = queue_.top();
+      queue_.pop();
+      queued_lower_bounds_.erase(queued_lower_bounds_.find(top.lower_bound));
+      SearchState& state = states_[top.id];
+      state.expanded = true;
+      if (state.lower_bound >= (1 - settings_.gap) * upper_bound_) {
+        if (state.lower_bound < upper_bound_) pruned_lower_bound_ = std::min(pruned_lower_bound_, state.lower_bound);
+        release(top.id);
+        continue;
+      }
+      batch.push_back(top.id);
     }
-    Expansion expansion = expand(workers, top.id);
-    ++result_.nodes;
-    result_.duplicates_skipped += expansion.duplicates;
-    for (auto& s : expansion.solutions) offer(std::move(s), "branch-and-bound");
-    for (auto& c : expansion.children) push(std::move(c));
-    release(top.id);
+    if (batch.empty()) continue;
+    // Merged in batch order: the result depends on the thread count (the
+    // batch size) but not on timing.
+    std::vector<Expansion> expansions = expand(workers, batch);
+    for (size_t b = 0; b < batch.size(); ++b) {
+      ++result_.nodes;
+      result_.duplicates_skipped += expansions[b].duplicates;
+      for (auto& s : expansions[b].solutions) offer(std::move(s), "branch-and-bound");
+      for (auto& c : expansions[b].children) push(std::move(c));
+      release(batch[b]);
+    }
     note_bounds();
     if (settings_.progress && elapsed() - last_progress >= settings_.progress_interval_s) {
       settings_.progress(progress());
