@@ -58,7 +58,7 @@ embed::Problem sphere_cube(int frequency, std::uint64_t seed) {
   p.layout = embed::make_layout_mesh(p.layout_soup);
   p.landmarks = embed::shapes::random_vertices(8, p.target.num_vertices(), seed);
   p.opposed_area_fraction = embed::opposed_area_fraction(p.layout, p.target, p.landmarks);
-  if (p.opposed_area_fraction >= 0.8) {
+  if (p.opposed_area_fraction >= embed::ProblemOptions{}.flip_area_fraction) {
     p.layout_soup = embed::reversed(p.layout_soup);
     p.layout = embed::make_layout_mesh(p.layout_soup);
     p.layout_flipped = true;

@@ -76,27 +76,16 @@ private:
   std::unordered_map<long long, std::vector<int>> grid_;
 };
 
+/// Surface normal at a virtual node: at a vertex its vertex normal, at an
+/// edge midpoint the sum of the two faces' normals.
 Eigen::Vector3d node_normal(const Embedding& embedding, int node) {
   const RefinableMesh& mesh = embedding.mesh();
-  auto face_normal = [&](int f) {
-    const auto v = mesh.face_vertices(f);
-    return Eigen::Vector3d((mesh.position(v[1]) - mesh.position(v[0]))
-                               .cross(mesh.position(v[2]) - mesh.position(v[0])));
-  };
-  Eigen::Vector3d n = Eigen::Vector3d::Zero();
   const int i = VirtualNode::index(node);
-  if (VirtualNode::is_vertex(node)) {
-    const int start = mesh.out_halfedge(i);
-    int h = start;
-    do {
-      if (!mesh.is_boundary_halfedge(h)) n += face_normal(mesh.face(h));
-      h = mesh.cw_rotated(h);
-    } while (h != start);
-  } else {
-    for (int side = 0; side < 2; ++side) {
-      const int h = RefinableMesh::halfedge_of(i, side);
-      if (!mesh.is_boundary_halfedge(h)) n += face_normal(mesh.face(h));
-    }
+  if (VirtualNode::is_vertex(node)) return mesh.vertex_normal(i);
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  for (int side = 0; side < 2; ++side) {
+    const int h = RefinableMesh::halfedge_of(i, side);
+    if (!mesh.is_boundary_halfedge(h)) n += mesh.face_area_normal(mesh.face(h));
   }
   return n;
 }

@@ -78,14 +78,20 @@ inline u64 saturating_add(u64 a, u64 b) {
 // ---------------------------------------------------------------------------
 // Numbers. std::from_chars is locale-independent and allocation-free.
 
-inline bool parse_double(std::string_view t, double& out) {
-  const char* b = t.data();
-  const char* e = b + t.size();
+/// Skips one leading '+' (from_chars does not accept it); false if what is
+/// left is empty or starts with a second sign.
+inline bool skip_plus(const char*& b, const char* e) {
   if (b != e && *b == '+') {
     ++b;
     if (b != e && *b == '-') return false;
   }
-  if (b == e) return false;
+  return b != e;
+}
+
+inline bool parse_double(std::string_view t, double& out) {
+  const char* b = t.data();
+  const char* e = b + t.size();
+  if (!skip_plus(b, e)) return false;
   const auto r = std::from_chars(b, e, out);
   if (r.ec == std::errc::result_out_of_range && r.ptr == e) {
     // Overflow or underflow: strtod gives +-HUGE_VAL (later refused as
@@ -101,11 +107,7 @@ inline bool parse_double(std::string_view t, double& out) {
 inline bool parse_int(std::string_view t, long long& out) {
   const char* b = t.data();
   const char* e = b + t.size();
-  if (b != e && *b == '+') {
-    ++b;
-    if (b != e && *b == '-') return false;
-  }
-  if (b == e) return false;
+  if (!skip_plus(b, e)) return false;
   const auto r = std::from_chars(b, e, out);
   return r.ec == std::errc() && r.ptr == e;
 }

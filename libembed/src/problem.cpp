@@ -11,20 +11,6 @@ namespace embed {
 
 namespace {
 
-Eigen::Vector3d vertex_normal(const RefinableMesh& mesh, int v) {
-  Eigen::Vector3d n = Eigen::Vector3d::Zero();
-  const int start = mesh.out_halfedge(v);
-  int h = start;
-  do {
-    if (!mesh.is_boundary_halfedge(h)) {
-      const auto c = mesh.face_vertices(mesh.face(h));
-      n += (mesh.position(c[1]) - mesh.position(c[0])).cross(mesh.position(c[2]) - mesh.position(c[0]));
-    }
-    h = mesh.cw_rotated(h);
-  } while (h != start);
-  return n;
-}
-
 struct Box {
   Eigen::Vector3d lo, hi;
   double diagonal() const { return (hi - lo).norm(); }
@@ -58,7 +44,7 @@ double opposed_area_fraction(const LayoutMesh& layout, const RefinableMesh& targ
     Eigen::Vector3d area = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::Zero();
     for (size_t i = 0; i < corners.size(); ++i) {
       area += 0.5 * target.position(corners[i]).cross(target.position(corners[(i + 1) % corners.size()]));
-      normal += vertex_normal(target, corners[i]).normalized();
+      normal += target.vertex_normal(corners[i]).normalized();
     }
     const double a = area.norm();
     total += a;

@@ -82,6 +82,22 @@ std::array<int, 3> RefinableMesh::face_vertices(int f) const {
   return {from_vertex(h), to_[h], to_[next_[h]]};
 }
 
+Eigen::Vector3d RefinableMesh::face_area_normal(int f) const {
+  const auto c = face_vertices(f);
+  return (pos_[c[1]] - pos_[c[0]]).cross(pos_[c[2]] - pos_[c[0]]);
+}
+
+Eigen::Vector3d RefinableMesh::vertex_normal(int v) const {
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  const int start = out_[v];
+  int h = start;
+  do {
+    if (face_[h] != kInvalid) n += face_area_normal(face_[h]);
+    h = next_[twin(h)];
+  } while (h != start);
+  return n;
+}
+
 double RefinableMesh::edge_length(int e) const {
   return (pos_[to_[2 * e]] - pos_[to_[2 * e + 1]]).norm();
 }

@@ -53,6 +53,10 @@ public:
   /// Halfedge from a to b, or kInvalid.
   int find_halfedge(int a, int b) const;
   std::array<int, 3> face_vertices(int f) const;
+  /// Normal of face f scaled by twice its area.
+  Eigen::Vector3d face_area_normal(int f) const;
+  /// Sum of the area-weighted normals of the faces around v (not normalised).
+  Eigen::Vector3d vertex_normal(int v) const;
   double edge_length(int e) const;
   Eigen::Vector3d edge_midpoint(int e) const;
 
