@@ -1,4 +1,8 @@
-add_library(quad INTERFACE)
+add_library(quad
+  src/patch_parametrization.cpp
+  src/quad_mesh.cpp
+  src/quality.cpp
+)
 add_library(quad::quad ALIAS quad)
-target_include_directories(quad INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(quad INTERFACE embed::embed)
+target_include_directories(quad PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(quad PUBLIC embed::embed PRIVATE CGAL::CGAL)

@@ -1,33 +1,95 @@
 #pragma once
 // libquad: quad meshes whose base complex is exactly an embedded layout
-// (paper Sec. 5.3). This header fixes the interface's vocabulary; the
-// algorithms (path smoothing, chord subdivision counts, per-patch Tutte
-// embedding onto a rectangle, regular resampling) come with the quad-meshing
-// issue.
+// (paper Sec. 5.3). Each patch is mapped onto a polygon (see
+// patch_parametrization.hpp), split into quadrilateral sub-patches, and a
+// regular grid per sub-patch is lifted back to the surface; the grids share
+// their boundary vertices, so the result is one conforming quad mesh.
+//
+// A pure quad layout is used as it is. Any other layout is first made into
+// one by splitting every n-gon into n quads around a centre point (corner,
+// edge midpoint, centre, previous edge midpoint), as one Catmull-Clark step
+// would: then every sub-patch is a quad and the counts stay consistent.
+#include "embed/embedding.hpp"
+#include "embed/patches.hpp"
+
 #include <Eigen/Core>
 #include <array>
+#include <string>
 #include <vector>
 
 namespace quad {
 
 struct QuadMeshOptions {
-  /// Target edge length of the quads, relative to the target's bounding-box diagonal.
-  double target_edge_length = 0.01;
+  /// Target edge length of the quads in model units; <= 0: the mean edge
+  /// length of the unrefined target.
+  double edge_length = 0;
+  /// If > 0, choose the edge length so that the quad count is as close to
+  /// this as the integer counts allow (edge_length is then ignored).
+  int faces = 0;
+};
+
+/// The quad layout the mesh is built on: the input layout, or its n-gon split.
+struct QuadLayout {
+  bool split = false;  ///< whether the n-gon split was applied
+  /// Corners of every sub-patch, counter-clockwise, as node ids: layout
+  /// vertex v is v; in a split layout, the midpoint of layout edge e is
+  /// V + e and the centre of layout face f is V + E + f.
+  std::vector<std::array<int, 4>> patches;
+  std::vector<int> patch_face;  ///< layout face each sub-patch lies in
+  int num_nodes = 0;
 };
 
 /// A conforming quad mesh and how it relates to the layout.
 struct QuadMesh {
   std::vector<Eigen::Vector3d> points;
-  std::vector<std::array<int, 4>> quads;  ///< counter-clockwise seen from outside
-  std::vector<int> quad_patch;            ///< layout face of each quad
+  std::vector<Eigen::Vector3d> point_normals;  ///< unit target normal under each point
+  std::vector<std::array<int, 4>> quads;       ///< counter-clockwise seen from outside
+  std::vector<int> quad_patch;                 ///< sub-patch of each quad (index into QuadLayout::patches)
+  std::vector<int> node_points;                ///< point of each quad-layout node
 };
 
-/// Quality figures reported for every quad mesh.
-struct QuadQuality {
-  double min_scaled_jacobian = 0;
-  double max_angle_deviation_deg = 0;  ///< from 90 degrees
-  int flipped_or_degenerate = 0;
-  int patch_count = 0;
+struct QuadMeshResult {
+  QuadMesh mesh;
+  QuadLayout layout;
+  /// Per sub-patch: quads along its sides 0-1 / 3-2 and along 1-2 / 0-3.
+  std::vector<std::array<int, 2>> patch_counts;
+  int num_chords = 0;
+  double edge_length = 0;  ///< the edge length the counts were chosen from
+  int uniform_weight_patches = 0;  ///< patches whose mean-value map folded
+  int dividing_edges_split = 0;
+  std::vector<std::string> notices;  ///< fallbacks taken, for the user
 };
+
+/// @pre embedding.is_complete(), patches valid.
+/// @throw std::runtime_error if a patch cannot be mapped injectively.
+QuadMeshResult make_quad_mesh(const embed::Embedding& embedding, const embed::Patches& patches,
+                              const QuadMeshOptions& options = {});
+
+/// Quality figures of a quad mesh.
+struct QuadQuality {
+  int quad_count = 0;
+  int patch_count = 0;
+  double min_scaled_jacobian = 0;
+  double mean_scaled_jacobian = 0;
+  double max_angle_deviation_deg = 0;  ///< of corner angles from 90 degrees
+  int flipped_quads = 0;     ///< a corner turns against the surface normal
+  int degenerate_quads = 0;  ///< an edge shorter than 1e-12 of the bounding-box diagonal
+  /// Two-sided Hausdorff distance between the quad mesh (split into
+  /// triangles) and the target, relative to the target's bounding-box diagonal;
+  /// sampled at vertices, edge midpoints and face centres of both.
+  double hausdorff_relative = 0;
+  /// Interior vertex valence (quads around it) -> number of such vertices, for valence != 4.
+  std::vector<std::pair<int, int>> irregular_valences;
+  int boundary_vertices = 0;
+};
+
+/// Scaled Jacobian of each quad: min over corners of
+/// ((e_next x e_prev) . n) / (|e_next| |e_prev|), n the mean target normal of its points.
+std::vector<double> scaled_jacobians(const QuadMesh& mesh);
+
+/// `target` and `face_patch` as in embed::Patches: faces outside every patch
+/// (beyond a disk layout) are not part of the Hausdorff comparison.
+QuadQuality measure_quality(const QuadMesh& mesh, int patch_count, const embed::RefinableMesh& target,
+                            const std::vector<int>& face_patch);
 
 }  // namespace quad

@@ -1,0 +1,131 @@
+#include "quad/quad_mesh.hpp"
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Simple_cartesian.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <unordered_map>
+
+namespace quad {
+
+namespace {
+
+using K = CGAL::Simple_cartesian<double>;
+using Triangle = K::Triangle_3;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<K, std::vector<Triangle>::const_iterator>>>;
+
+K::Point_3 point(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+
+/// Largest distance from the sample points of `triangles` (vertices, edge
+/// midpoints, centroids) to the surface in `tree`.
+double max_distance(const std::vector<Triangle>& triangles, const Tree& tree) {
+  double worst = 0;
+  for (const auto& t : triangles) {
+    const K::Point_3 samples[] = {t[0], t[1], t[2], CGAL::midpoint(t[0], t[1]), CGAL::midpoint(t[1], t[2]),
+                                  CGAL::midpoint(t[2], t[0]), CGAL::centroid(t[0], t[1], t[2])};
+    for (const auto& s : samples) worst = std::max(worst, tree.squared_distance(s));
+  }
+  return std::sqrt(worst);
+}
+
+}  // namespace
+
+std::vector<double> scaled_jacobians(const QuadMesh& mesh) {
+  std::vector<double> result;
+  result.reserve(mesh.quads.size());
+  for (const auto& q : mesh.quads) {
+    Eigen::Vector3d n = Eigen::Vector3d::Zero();
+    for (int v : q) n += mesh.point_normals[v];
+    n.normalize();
+    double worst = 1;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d& p = mesh.points[q[k]];
+      const Eigen::Vector3d a = mesh.points[q[(k + 1) % 4]] - p, b = mesh.points[q[(k + 3) % 4]] - p;
+      const double denom = a.norm() * b.norm();
+      worst = std::min(worst, denom > 0 ? a.cross(b).dot(n) / denom : 0.0);
+    }
+    result.push_back(worst);
+  }
+  return result;
+}
+
+QuadQuality measure_quality(const QuadMesh& mesh, int patch_count, const embed::RefinableMesh& target,
+                            const std::vector<int>& face_patch) {
+  QuadQuality q;
+  q.quad_count = static_cast<int>(mesh.quads.size());
+  q.patch_count = patch_count;
+
+  Eigen::Vector3d lo = target.position(0), hi = lo;
+  for (int v = 0; v < target.num_vertices(); ++v) {
+    lo = lo.cwiseMin(target.position(v));
+    hi = hi.cwiseMax(target.position(v));
+  }
+  const double diagonal = (hi - lo).norm();
+
+  const auto jacobians = scaled_jacobians(mesh);
+  q.min_scaled_jacobian = jacobians.empty() ? 0 : *std::min_element(jacobians.begin(), jacobians.end());
+  double sum = 0;
+  for (double j : jacobians) sum += j;
+  q.mean_scaled_jacobian = jacobians.empty() ? 0 : sum / jacobians.size();
+  for (size_t i = 0; i < mesh.quads.size(); ++i) {
+    const auto& quad = mesh.quads[i];
+    bool degenerate = false;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d& p = mesh.points[quad[k]];
+      const Eigen::Vector3d a = mesh.points[quad[(k + 1) % 4]] - p, b = mesh.points[quad[(k + 3) % 4]] - p;
+      if (a.norm() < 1e-12 * diagonal) degenerate = true;
+      if (a.norm() > 0 && b.norm() > 0) {
+        const double angle = std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180 / M_PI;
+        q.max_angle_deviation_deg = std::max(q.max_angle_deviation_deg, std::abs(angle - 90));
+      }
+    }
+    if (degenerate) ++q.degenerate_quads;
+    else if (jacobians[i] <= 0) ++q.flipped_quads;
+  }
+
+  // Valences: quads per vertex; boundary vertices touch an edge used by one quad.
+  std::vector<int> valence(mesh.points.size(), 0);
+  std::unordered_map<long long, int> edge_use;
+  auto key = [](int a, int b) { return (static_cast<long long>(std::min(a, b)) << 32) | std::max(a, b); };
+  for (const auto& quad : mesh.quads)
+    for (int k = 0; k < 4; ++k) {
+      ++valence[quad[k]];
+      ++edge_use[key(quad[k], quad[(k + 1) % 4])];
+    }
+  std::vector<char> on_boundary(mesh.points.size(), 0);
+  for (const auto& [k, uses] : edge_use)
+    if (uses == 1) on_boundary[k >> 32] = on_boundary[k & 0xffffffff] = 1;
+  std::map<int, int> irregular;
+  for (size_t v = 0; v < mesh.points.size(); ++v) {
+    if (on_boundary[v]) ++q.boundary_vertices;
+    else if (valence[v] != 4) ++irregular[valence[v]];
+  }
+  q.irregular_valences.assign(irregular.begin(), irregular.end());
+
+  std::vector<Triangle> quad_triangles, target_triangles;
+  for (const auto& quad : mesh.quads) {
+    quad_triangles.emplace_back(point(mesh.points[quad[0]]), point(mesh.points[quad[1]]), point(mesh.points[quad[2]]));
+    quad_triangles.emplace_back(point(mesh.points[quad[0]]), point(mesh.points[quad[2]]), point(mesh.points[quad[3]]));
+  }
+  for (int f = 0; f < target.num_faces(); ++f) {
+    if (face_patch[f] < 0) continue;
+    const auto v = target.face_vertices(f);
+    target_triangles.emplace_back(point(target.position(v[0])), point(target.position(v[1])),
+                                  point(target.position(v[2])));
+  }
+  if (!quad_triangles.empty() && diagonal > 0) {
+    Tree target_tree(target_triangles.begin(), target_triangles.end());
+    Tree quad_tree(quad_triangles.begin(), quad_triangles.end());
+    target_tree.accelerate_distance_queries();
+    quad_tree.accelerate_distance_queries();
+    q.hausdorff_relative =
+        std::max(max_distance(quad_triangles, target_tree), max_distance(target_triangles, quad_tree)) / diagonal;
+  }
+  return q;
+}
+
+}  // namespace quad

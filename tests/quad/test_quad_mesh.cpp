@@ -1,0 +1,290 @@
+// libquad: the quad mesh's structure and geometry, checked from the mesh
+// itself (not from the builder's own bookkeeping) wherever possible.
+#include "embed/greedy.hpp"
+#include "embed/layout.hpp"
+#include "embed/patches.hpp"
+#include "embed/problem.hpp"
+#include "embed/shapes.hpp"
+#include "quad/patch_parametrization.hpp"
+#include "quad/quad_mesh.hpp"
+#include "test_util.hpp"
+
+#include <CGAL/Simple_cartesian.h>
+#include <catch2/catch.hpp>
+
+#include <map>
+#include <set>
+
+using namespace embed;
+using namespace embed::testing;
+
+namespace {
+
+using K = CGAL::Simple_cartesian<double>;
+
+long long edge_key(int a, int b) { return (static_cast<long long>(std::min(a, b)) << 32) | std::max(a, b); }
+
+/// Properties every quad mesh must have, derived from the quads alone.
+void check_structure(const quad::QuadMeshResult& r, const LayoutMesh& layout, bool disk) {
+  const auto& m = r.mesh;
+  REQUIRE(!m.quads.empty());
+  // Conforming 2-manifold: each directed edge once, each undirected edge by
+  // one or two quads, in opposite directions when two.
+  std::set<std::pair<int, int>> directed;
+  std::map<long long, int> uses;
+  std::vector<int> valence(m.points.size(), 0);
+  for (const auto& q : m.quads) {
+    REQUIRE(std::set<int>(q.begin(), q.end()).size() == 4);
+    for (int k = 0; k < 4; ++k) {
+      REQUIRE(directed.insert({q[k], q[(k + 1) % 4]}).second);
+      ++uses[edge_key(q[k], q[(k + 1) % 4])];
+      ++valence[q[k]];
+    }
+  }
+  int boundary_edges = 0;
+  for (const auto& [k, n] : uses) {
+    REQUIRE(n <= 2);
+    boundary_edges += n == 1;
+  }
+  for (int v : valence) REQUIRE(v > 0);  // no unused points
+  const long long euler = static_cast<long long>(m.points.size()) - static_cast<long long>(uses.size()) +
+                          static_cast<long long>(m.quads.size());
+  REQUIRE(euler == (disk ? 1 : 2));
+  REQUIRE((boundary_edges == 0) == !disk);
+
+  // Patches: one per quad-layout patch, each a disk whose four corners
+  // (vertices in exactly one of its quads, on its boundary) are the layout nodes.
+  const auto& ql = r.layout;
+  const int num_patches = static_cast<int>(ql.patches.size());
+  int expected_patches = 0;
+  for (auto f : layout.faces()) expected_patches += ql.split ? static_cast<int>(layout.valence(f)) : 1;
+  REQUIRE(num_patches == expected_patches);
+  std::vector<std::vector<int>> quads_of(num_patches);
+  for (size_t i = 0; i < m.quads.size(); ++i) quads_of[m.quad_patch[i]].push_back(static_cast<int>(i));
+  std::map<std::pair<int, int>, int> patch_of_directed;
+  for (int p = 0; p < num_patches; ++p) {
+    REQUIRE(!quads_of[p].empty());
+    std::map<int, int> in_patch;
+    std::map<long long, int> patch_uses;
+    for (int i : quads_of[p])
+      for (int k = 0; k < 4; ++k) {
+        ++in_patch[m.quads[i][k]];
+        ++patch_uses[edge_key(m.quads[i][k], m.quads[i][(k + 1) % 4])];
+        patch_of_directed[{m.quads[i][k], m.quads[i][(k + 1) % 4]}] = p;
+      }
+    REQUIRE(static_cast<long long>(in_patch.size()) - static_cast<long long>(patch_uses.size()) +
+                static_cast<long long>(quads_of[p].size()) == 1);
+    // Boundary of the patch: edges used once; corners: boundary vertices in one quad.
+    std::set<int> corners;
+    for (const auto& [v, n] : in_patch) {
+      bool on_boundary = false;
+      for (int i : quads_of[p])
+        for (int k = 0; k < 4; ++k) {
+          const int a = m.quads[i][k], b = m.quads[i][(k + 1) % 4];
+          if ((a == v || b == v) && patch_uses[edge_key(a, b)] == 1) on_boundary = true;
+        }
+      if (on_boundary && n == 1) corners.insert(v);
+    }
+    std::set<int> expected;
+    for (int node : ql.patches[p]) expected.insert(m.node_points[node]);
+    REQUIRE(corners == expected);
+    // Opposite sides carry equal counts: a regular a x b grid has
+    // (a+1)(b+1) points and a*b quads; check both with the builder's counts.
+    const auto [a, b] = r.patch_counts[p];
+    REQUIRE(static_cast<long long>(quads_of[p].size()) == static_cast<long long>(a) * b);
+    REQUIRE(static_cast<long long>(in_patch.size()) == static_cast<long long>(a + 1) * (b + 1));
+  }
+
+  // Patch adjacency: in the unsplit case it must be the layout's face adjacency.
+  if (!ql.split) {
+    std::set<std::pair<int, int>> adjacent, expected;
+    for (const auto& [e, p] : patch_of_directed) {
+      auto it = patch_of_directed.find({e.second, e.first});
+      if (it != patch_of_directed.end() && it->second != p) adjacent.insert({std::min(p, it->second), std::max(p, it->second)});
+    }
+    for (auto l_e : layout.edges()) {
+      if (layout.is_boundary(l_e)) continue;
+      const int f0 = layout.face_handle(layout.halfedge_handle(l_e, 0)).idx();
+      const int f1 = layout.face_handle(layout.halfedge_handle(l_e, 1)).idx();
+      expected.insert({std::min(f0, f1), std::max(f0, f1)});
+    }
+    REQUIRE(adjacent == expected);
+  }
+
+  // Corner valences: an interior layout vertex keeps its valence.
+  for (auto v : layout.vertices()) {
+    if (layout.is_boundary(v)) continue;
+    REQUIRE(valence[m.node_points[v.idx()]] == static_cast<int>(layout.valence(v)));
+  }
+  if (ql.split) {
+    const int nv = static_cast<int>(layout.n_vertices()), ne = static_cast<int>(layout.n_edges());
+    for (auto e : layout.edges())
+      if (!layout.is_boundary(e)) REQUIRE(valence[m.node_points[nv + e.idx()]] == 4);
+    for (auto f : layout.faces())
+      REQUIRE(valence[m.node_points[nv + ne + f.idx()]] == static_cast<int>(layout.valence(f)));
+  }
+}
+
+/// Largest distance of a quad mesh point from the target's triangles, by brute force.
+double max_distance_to_target(const quad::QuadMesh& m, const RefinableMesh& target) {
+  std::vector<K::Triangle_3> triangles;
+  for (int f = 0; f < target.num_faces(); ++f) {
+    const auto v = target.face_vertices(f);
+    auto p = [&](int i) { const auto& x = target.position(v[i]); return K::Point_3(x.x(), x.y(), x.z()); };
+    triangles.emplace_back(p(0), p(1), p(2));
+  }
+  double worst = 0;
+  for (const auto& x : m.points) {
+    double best = std::numeric_limits<double>::infinity();
+    const K::Point_3 q(x.x(), x.y(), x.z());
+    for (const auto& t : triangles) best = std::min(best, CGAL::squared_distance(q, t));
+    worst = std::max(worst, std::sqrt(best));
+  }
+  return worst;
+}
+
+struct Embedded {
+  LayoutMesh layout;
+  std::unique_ptr<Embedding> embedding;
+  Patches patches;
+};
+
+Embedded embed_greedy_on(const PolygonSoup& target, const PolygonSoup& layout_soup,
+                         GreedyAlgorithm algorithm = GreedyAlgorithm::Praun) {
+  Embedded e;
+  e.layout = make_layout_mesh(layout_soup);
+  e.embedding = std::make_unique<Embedding>(e.layout, RefinableMesh(target), nearest_vertices(target, layout_soup));
+  const GreedyResult r = embed_greedy(*e.embedding, {algorithm});
+  REQUIRE(r.complete);
+  e.patches = compute_patches(*e.embedding);
+  REQUIRE(check_patches(*e.embedding, e.patches).empty());
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("make_quad_mesh: cube layout on a sphere", "[quad]") {
+  const PolygonSoup sphere = shapes::icosphere(8);
+  const Embedded e = embed_greedy_on(sphere, shapes::cube_layout());
+  quad::QuadMeshOptions options;
+  options.edge_length = 0.2;
+  const auto r = quad::make_quad_mesh(*e.embedding, e.patches, options);
+  check_structure(r, e.layout, false);
+  REQUIRE(!r.layout.split);
+  REQUIRE(r.num_chords == 3);  // a cube has three belts of parallel edges
+  // Cube edges on the unit sphere are about acos(1/3) = 1.23 long: 6 quads each.
+  for (const auto& c : r.patch_counts) REQUIRE(c == std::array<int, 2>{6, 6});
+  REQUIRE(r.mesh.quads.size() == 6 * 36);
+  // Orientation against the sphere's outward normal, independently of the library's normals.
+  for (const auto& q : r.mesh.quads) {
+    const auto& p = r.mesh.points;
+    const Eigen::Vector3d n = (p[q[2]] - p[q[0]]).cross(p[q[3]] - p[q[1]]);
+    REQUIRE(n.dot(p[q[0]] + p[q[1]] + p[q[2]] + p[q[3]]) > 0);
+  }
+  REQUIRE(max_distance_to_target(r.mesh, e.embedding->mesh()) < 1e-6 * 2 * std::sqrt(3.0));
+  const auto quality = quad::measure_quality(r.mesh, 6, e.embedding->mesh(), e.patches.face_patch);
+  REQUIRE(quality.flipped_quads == 0);
+  REQUIRE(quality.degenerate_quads == 0);
+  REQUIRE(quality.min_scaled_jacobian > 0.3);
+  REQUIRE(quality.irregular_valences == std::vector<std::pair<int, int>>{{3, 8}});
+  REQUIRE(quality.hausdorff_relative < 0.05);
+}
+
+TEST_CASE("make_quad_mesh: --faces picks counts close to the request", "[quad]") {
+  const PolygonSoup sphere = shapes::icosphere(8);
+  const Embedded e = embed_greedy_on(sphere, shapes::cube_layout());
+  for (int request : {6, 100, 600, 2400}) {
+    INFO(request);
+    quad::QuadMeshOptions options;
+    options.faces = request;
+    const auto r = quad::make_quad_mesh(*e.embedding, e.patches, options);
+    check_structure(r, e.layout, false);
+    // Three chords with counts n1, n2, n3 give 2(n1 n2 + n2 n3 + n3 n1) quads;
+    // equal counts n give 6 n^2, so the nearest such count is within a step.
+    const double n = std::sqrt(request / 6.0);
+    const double step = 6 * (2 * n + 1);
+    REQUIRE(std::abs(static_cast<double>(r.mesh.quads.size()) - request) <= step);
+  }
+}
+
+TEST_CASE("make_quad_mesh: cube layout on a non-convex genus-0 shape", "[quad]") {
+  PolygonSoup blob = shapes::icosphere(10);
+  for (auto& p : blob.points) p *= 1 + 0.35 * std::sin(3 * p.x()) * std::cos(2 * p.y() + 1);
+  const Embedded e = embed_greedy_on(blob, shapes::cube_layout());
+  quad::QuadMeshOptions options;
+  options.edge_length = 0.1;
+  const auto r = quad::make_quad_mesh(*e.embedding, e.patches, options);
+  check_structure(r, e.layout, false);
+  const auto quality = quad::measure_quality(r.mesh, 6, e.embedding->mesh(), e.patches.face_patch);
+  REQUIRE(quality.flipped_quads == 0);
+  REQUIRE(quality.degenerate_quads == 0);
+  REQUIRE(max_distance_to_target(r.mesh, e.embedding->mesh()) < 1e-6 * 3);
+}
+
+TEST_CASE("make_quad_mesh: triangle layout through the n-gon split", "[quad]") {
+  const PolygonSoup sphere = shapes::icosphere(8);
+  const Embedded e = embed_greedy_on(sphere, shapes::tetrahedron_layout());
+  quad::QuadMeshOptions options;
+  options.edge_length = 0.15;
+  const auto r = quad::make_quad_mesh(*e.embedding, e.patches, options);
+  REQUIRE(r.layout.split);
+  check_structure(r, e.layout, false);
+  REQUIRE(r.layout.patches.size() == 12);
+  const auto quality = quad::measure_quality(r.mesh, 12, e.embedding->mesh(), e.patches.face_patch);
+  REQUIRE(quality.flipped_quads == 0);
+  // Valence 3 at the 4 landmarks and the 4 face centres, 4 elsewhere.
+  REQUIRE(quality.irregular_valences == std::vector<std::pair<int, int>>{{3, 8}});
+}
+
+TEST_CASE("make_quad_mesh: disk layout on a disk mesh is the grid itself", "[quad]") {
+  PolygonSoup layout_soup;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) layout_soup.points.emplace_back(2 + 4 * i, 2 + 4 * j, 0);
+  auto id = [](int i, int j) { return j * 3 + i; };
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 2; ++i) layout_soup.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+  const PolygonSoup grid = shapes::grid_disk(12, 12);
+  const Embedded e = embed_greedy_on(grid, layout_soup, GreedyAlgorithm::ShortestFirst);
+  quad::QuadMeshOptions options;
+  options.edge_length = 1;
+  const auto r = quad::make_quad_mesh(*e.embedding, e.patches, options);
+  check_structure(r, e.layout, true);
+  // Every layout edge is 4 long: 4 x 4 quads per patch, each a unit square
+  // of the region [2, 10]^2.
+  REQUIRE(r.mesh.quads.size() == 64);
+  for (const auto& p : r.mesh.points) {
+    REQUIRE(p.z() == 0);
+    REQUIRE(p.x() == Approx(std::round(p.x())).margin(1e-9));
+    REQUIRE(p.y() == Approx(std::round(p.y())).margin(1e-9));
+    REQUIRE(p.x() >= 2 - 1e-9);
+    REQUIRE(p.x() <= 10 + 1e-9);
+  }
+  const auto quality = quad::measure_quality(r.mesh, 4, e.embedding->mesh(), e.patches.face_patch);
+  REQUIRE(quality.min_scaled_jacobian == Approx(1).margin(1e-9));
+  REQUIRE(quality.max_angle_deviation_deg == Approx(0).margin(1e-6));
+}
+
+TEST_CASE("PatchParametrization: every patch is mapped injectively onto its polygon", "[quad]") {
+  PolygonSoup blob = shapes::icosphere(10);
+  for (auto& p : blob.points) p *= 1 + 0.35 * std::sin(3 * p.x()) * std::cos(2 * p.y() + 1);
+  const Embedded e = embed_greedy_on(blob, shapes::cube_layout());
+  const quad::PatchMesh pm = quad::make_patch_mesh(*e.embedding, e.patches);
+  for (int f = 0; f < 6; ++f) {
+    const quad::PatchParametrization map(pm, f, quad::regular_polygon(4));
+    REQUIRE(map.count_folded() == 0);
+    // Total domain area equals the square's: no overlaps and no gaps.
+    double area = 0;
+    for (const auto& t : map.triangles()) {
+      const Eigen::Vector2d a = map.uv()[t[1]] - map.uv()[t[0]], b = map.uv()[t[2]] - map.uv()[t[0]];
+      area += 0.5 * (a.x() * b.y() - a.y() * b.x());
+    }
+    REQUIRE(area == Approx(2.0).epsilon(1e-9));  // square with circumradius 1
+    // Lifting a vertex's image gives the vertex back.
+    for (size_t i = 0; i < map.vertices().size(); i += 7) {
+      const auto p = map.lift(map.uv()[i]);
+      REQUIRE(p);
+      REQUIRE((p->position - pm.mesh.position(map.vertices()[i])).norm() < 1e-9);
+    }
+    REQUIRE(!map.lift({2, 2}));
+  }
+}
