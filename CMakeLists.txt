@@ -20,7 +20,12 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 # CGAL ships its own FindOpenMesh; we want OpenMesh's own config.
 find_package(OpenMesh REQUIRED CONFIG)
-find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage RenderingFreeType)
+# RenderingCore/OpenGL2/UI: the offscreen renderer of embed_io (render_png);
+# OpenGL2 and UI provide the X render window through VTK's autoinit factories.
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage RenderingFreeType
+                                     RenderingCore RenderingOpenGL2 RenderingUI)
+# display_available() asks Xlib directly whether a display can be opened.
+find_package(X11 REQUIRED)
 find_package(TinyGLTF REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -18,6 +18,10 @@ add_library(embed
   src/patches.cpp
   src/embedding_file.cpp
   src/shapes.cpp
+  src/run.cpp
+  src/path_network.cpp
+  src/disk_map.cpp
+  src/smoothing.cpp
 )
 add_library(embed::embed ALIAS embed)
 target_include_directories(embed PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -29,8 +33,9 @@ add_library(embed_io
   src/io/atomic_output.cpp
   src/io/embedding_export.cpp
   src/io/bounds_plot.cpp
+  src/io/polygon_export.cpp
 )
 add_library(embed::io ALIAS embed_io)
 target_include_directories(embed_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(embed_io PUBLIC embed::embed PRIVATE TinyGLTF::TinyGLTF ${VTK_LIBRARIES})
+target_link_libraries(embed_io PUBLIC embed::embed PRIVATE TinyGLTF::TinyGLTF ${VTK_LIBRARIES} X11::X11)
 vtk_module_autoinit(TARGETS embed_io MODULES ${VTK_LIBRARIES})

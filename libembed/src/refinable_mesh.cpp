@@ -106,7 +106,7 @@ Eigen::Vector3d RefinableMesh::edge_midpoint(int e) const {
   return 0.5 * (pos_[to_[2 * e]] + pos_[to_[2 * e + 1]]);
 }
 
-int RefinableMesh::split_edge(int e) {
+int RefinableMesh::split_edge(int e, double t) {
   assert(!is_boundary_edge(e));
   // Before: h = a->b in f0 = (a,b,c) as h,hn,hp; o = b->a in f1 = (b,a,d) as o,on,op.
   const int h = 2 * e, o = h + 1;
@@ -117,7 +117,8 @@ int RefinableMesh::split_edge(int e) {
   splits_.push_back({e, to_[o], b, out_[b], face_halfedge_[f0], face_halfedge_[f1]});
 
   const int m = num_vertices();
-  pos_.push_back(edge_midpoint(e));
+  // The midpoint exactly as edge_midpoint() computes it: embeddings replay bit for bit.
+  pos_.push_back(t == 0.5 ? edge_midpoint(e) : (1 - t) * pos_[to_[o]] + t * pos_[b]);
   out_.push_back(kInvalid);
   const int g = num_halfedges();  // g: m->b, g^1: b->m
   const int k = g + 2;            // k: m->c, k^1: c->m

@@ -2,6 +2,11 @@
 
 #include "quad/patch_parametrization.hpp"
 
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Simple_cartesian.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -42,9 +47,10 @@ int find_root(std::vector<int>& parent, int x) {
 }
 
 /// Point at arc fraction t along the path of layout edge l_e (halfedge 0's direction).
-SurfacePoint path_point(const embed::Embedding& embedding, const embed::RefinableMesh& mesh, int l_e, double t) {
-  const auto& path = embedding.path(l_e);
-  const double target = t * embedding.path_length(l_e);
+SurfacePoint path_point(const embed::PathNetwork& network, int l_e, double t) {
+  const embed::RefinableMesh& mesh = network.mesh;
+  const auto& path = network.paths[l_e];
+  const double target = t * network.path_length(l_e);
   double walked = 0;
   for (size_t i = 0; i + 1 < path.size(); ++i) {
     const Eigen::Vector3d a = mesh.position(path[i]), b = mesh.position(path[i + 1]);
@@ -81,23 +87,102 @@ double mean_original_edge_length(const embed::RefinableMesh& mesh) {
   return count > 0 ? sum / count : all / mesh.num_edges();
 }
 
+/// Scaled Jacobian of quad q (as scaled_jacobians()) with point v moved to p, normal n.
+double scaled_jacobian_with(const QuadMesh& m, const std::array<int, 4>& q, int v, const Eigen::Vector3d& p,
+                            const Eigen::Vector3d& n) {
+  auto pos = [&](int i) -> const Eigen::Vector3d& { return q[i] == v ? p : m.points[q[i]]; };
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  for (int i : q) normal += i == v ? n : m.point_normals[i];
+  normal.normalize();
+  double worst = 1;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector3d a = pos((k + 1) % 4) - pos(k), b = pos((k + 3) % 4) - pos(k);
+    const double denom = a.norm() * b.norm();
+    worst = std::min(worst, denom > 0 ? a.cross(b).dot(normal) / denom : 0.0);
+  }
+  return worst;
+}
+
+using Kernel = CGAL::Simple_cartesian<double>;
+using Triangles = std::vector<Kernel::Triangle_3>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, CGAL::AABB_triangle_primitive<Kernel, Triangles::const_iterator>>>;
+
+/// Gauss-Seidel passes of projected Laplacian smoothing with a quality guard.
+int relax(QuadMesh& m, const embed::RefinableMesh& target, int iterations) {
+  if (iterations <= 0) return 0;
+  Triangles triangles;
+  triangles.reserve(target.num_faces());
+  auto point = [](const Eigen::Vector3d& p) { return Kernel::Point_3(p.x(), p.y(), p.z()); };
+  for (int f = 0; f < target.num_faces(); ++f) {
+    const auto v = target.face_vertices(f);
+    triangles.emplace_back(point(target.position(v[0])), point(target.position(v[1])), point(target.position(v[2])));
+  }
+  Tree tree(triangles.begin(), triangles.end());
+  tree.accelerate_distance_queries();
+
+  const int n = static_cast<int>(m.points.size());
+  std::vector<std::vector<int>> neighbours(n), quads_at(n);
+  for (size_t i = 0; i < m.quads.size(); ++i)
+    for (int k = 0; k < 4; ++k) {
+      const int a = m.quads[i][k], b = m.quads[i][(k + 1) % 4];
+      neighbours[a].push_back(b);
+      neighbours[b].push_back(a);
+      quads_at[a].push_back(static_cast<int>(i));
+    }
+  int moves = 0;
+  for (int it = 0; it < iterations; ++it) {
+    int moved = 0;
+    for (int v = 0; v < n; ++v) {
+      if (m.point_on_layout[v]) continue;
+      auto& nb = neighbours[v];
+      std::sort(nb.begin(), nb.end());
+      nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      double spacing = 0;
+      for (int w : nb) {
+        mean += m.points[w];
+        spacing += (m.points[w] - m.points[v]).norm();
+      }
+      mean /= static_cast<double>(nb.size());
+      spacing /= static_cast<double>(nb.size());
+      const auto [closest, primitive] = tree.closest_point_and_primitive(point(mean));
+      const Eigen::Vector3d p(closest.x(), closest.y(), closest.z());
+      // A projection far from the mean has jumped to another sheet (a thin fin).
+      if ((p - mean).norm() > 0.5 * spacing || (p - m.points[v]).norm() < 1e-12 * spacing) continue;
+      const int face = static_cast<int>(primitive - triangles.begin());
+      const Eigen::Vector3d normal = target.face_area_normal(face).normalized();
+      double before = 1, after = 1;
+      for (int q : quads_at[v]) {
+        before = std::min(before, scaled_jacobian_with(m, m.quads[q], v, m.points[v], m.point_normals[v]));
+        after = std::min(after, scaled_jacobian_with(m, m.quads[q], v, p, normal));
+      }
+      if (after < before) continue;
+      m.points[v] = p;
+      m.point_normals[v] = normal;
+      ++moved;
+    }
+    moves += moved;
+    if (moved == 0) break;
+  }
+  return moves;
+}
+
 }  // namespace
 
-QuadMeshResult make_quad_mesh(const embed::Embedding& embedding, const embed::Patches& patches,
-                              const QuadMeshOptions& options) {
-  const auto& layout = embedding.layout();
+QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshOptions& options) {
+  const auto& layout = network.layout_mesh();
   const int num_v = static_cast<int>(layout.n_vertices());
   const int num_e = static_cast<int>(layout.n_edges());
   const int num_f = static_cast<int>(layout.n_faces());
   QuadMeshResult result;
-  const PatchMesh patch_mesh = make_patch_mesh(embedding, patches);
+  const PatchMesh patch_mesh = make_patch_mesh(network);
   result.dividing_edges_split = patch_mesh.dividing_edges_split;
 
   std::vector<PatchParametrization> maps;
   maps.reserve(num_f);
   for (auto l_f : layout.faces()) {
     maps.emplace_back(patch_mesh, l_f.idx(), regular_polygon(static_cast<int>(layout.valence(l_f))));
-    if (maps.back().weights() == Weights::Uniform) {
+    if (maps.back().map().weights == embed::DiskMapWeights::Uniform) {
       ++result.uniform_weight_patches;
       result.notices.push_back("patch of layout face " + std::to_string(l_f.idx()) +
                                ": mean-value map folded; used uniform weights");
@@ -185,7 +270,7 @@ QuadMeshResult make_quad_mesh(const embed::Embedding& embedding, const embed::Pa
   // Segment lengths on the surface; spokes measured by lifting samples.
   for (auto& seg : segments) {
     if (seg.layout_edge >= 0) {
-      seg.length = (seg.t1 - seg.t0) * embedding.path_length(seg.layout_edge);
+      seg.length = (seg.t1 - seg.t0) * network.path_length(seg.layout_edge);
       continue;
     }
     constexpr int kSamples = 32;
@@ -235,7 +320,7 @@ QuadMeshResult make_quad_mesh(const embed::Embedding& embedding, const embed::Pa
       total += static_cast<long long>(counts[chord[s.sides[0].segment]]) * counts[chord[s.sides[1].segment]];
     return total;
   };
-  double edge_length = options.edge_length > 0 ? options.edge_length : mean_original_edge_length(embedding.mesh());
+  double edge_length = options.edge_length > 0 ? options.edge_length : mean_original_edge_length(network.mesh);
   if (options.faces > 0) {
     // The count falls as the edge length grows: bisect (in log space) for the
     // step where it crosses the request, then take the closer side.
@@ -258,23 +343,24 @@ QuadMeshResult make_quad_mesh(const embed::Embedding& embedding, const embed::Pa
 
   // Points: nodes, then the interior samples of every segment, then grids.
   QuadMesh& qm = result.mesh;
-  auto add_point = [&](const SurfacePoint& p) {
+  auto add_point = [&](const SurfacePoint& p, bool on_layout) {
     qm.points.push_back(p.position);
     qm.point_normals.push_back(p.normal);
+    qm.point_on_layout.push_back(on_layout);
     return static_cast<int>(qm.points.size()) - 1;
   };
-  const embed::RefinableMesh& mesh = embedding.mesh();
+  const embed::RefinableMesh& mesh = network.mesh;
   qm.node_points.assign(quad_layout.num_nodes, -1);
   for (int v = 0; v < num_v; ++v) {
     SurfacePoint p;
-    const int t_v = embedding.landmark(v);
+    const int t_v = network.landmarks[v];
     p.position = mesh.position(t_v);
     p.normal = mesh.vertex_normal(t_v).normalized();
-    qm.node_points[v] = add_point(p);
+    qm.node_points[v] = add_point(p, true);
   }
   if (split) {
-    for (int e = 0; e < num_e; ++e) qm.node_points[num_v + e] = add_point(path_point(embedding, mesh, e, 0.5));
-    for (int f = 0; f < num_f; ++f) qm.node_points[num_v + num_e + f] = add_point(*maps[f].lift({0, 0}));
+    for (int e = 0; e < num_e; ++e) qm.node_points[num_v + e] = add_point(path_point(network, e, 0.5), true);
+    for (int f = 0; f < num_f; ++f) qm.node_points[num_v + num_e + f] = add_point(*maps[f].lift({0, 0}), true);
   }
   std::vector<std::vector<int>> segment_points(segments.size());
   for (size_t i = 0; i < segments.size(); ++i) {
@@ -283,11 +369,11 @@ QuadMeshResult make_quad_mesh(const embed::Embedding& embedding, const embed::Pa
     for (int k = 1; k < n; ++k) {
       const double s = double(k) / n;
       if (seg.layout_edge >= 0) {
-        segment_points[i].push_back(add_point(path_point(embedding, mesh, seg.layout_edge, seg.t0 + s * (seg.t1 - seg.t0))));
+        segment_points[i].push_back(add_point(path_point(network, seg.layout_edge, seg.t0 + s * (seg.t1 - seg.t0)), true));
       } else {
         const auto p = maps[seg.face].lift(seg.uv0 + s * (seg.uv1 - seg.uv0));
         if (!p) throw std::logic_error("spoke sample outside its patch");
-        segment_points[i].push_back(add_point(*p));
+        segment_points[i].push_back(add_point(*p, false));  // a spoke: inside the layout face
       }
     }
   }
@@ -319,7 +405,7 @@ QuadMeshResult make_quad_mesh(const embed::Embedding& embedding, const embed::Pa
                                      u * v * s.domain[2] + (1 - u) * v * s.domain[3];
           const auto p = maps[s.face].lift(uv);
           if (!p) throw std::logic_error("grid sample outside its patch");
-          at(i, j) = add_point(*p);
+          at(i, j) = add_point(*p, false);
         }
       }
     }
@@ -329,6 +415,7 @@ QuadMeshResult make_quad_mesh(const embed::Embedding& embedding, const embed::Pa
         qm.quad_patch.push_back(static_cast<int>(sp));
       }
   }
+  result.relaxation_moves = relax(qm, network.mesh, options.relax_iterations);
   return result;
 }
 

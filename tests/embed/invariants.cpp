@@ -20,20 +20,20 @@ std::set<std::pair<int, int>> mesh_edges(const RefinableMesh& mesh) {
 }
 }  // namespace
 
-std::vector<std::string> check_paths(const Embedding& embedding) {
+std::vector<std::string> check_paths(const PathNetwork& net) {
   std::vector<std::string> problems;
-  const RefinableMesh& mesh = embedding.mesh();
-  const LayoutMesh& layout = embedding.layout();
+  const RefinableMesh& mesh = net.mesh;
+  const LayoutMesh& layout = net.layout_mesh();
   const auto edges = mesh_edges(mesh);
   std::map<int, int> interior_uses;
-  std::set<int> landmark_set(embedding.landmarks().begin(), embedding.landmarks().end());
+  std::set<int> landmark_set(net.landmarks.begin(), net.landmarks.end());
   for (auto l_e : layout.edges()) {
-    const auto& p = embedding.path(l_e.idx());
+    const auto& p = net.paths[l_e.idx()];
     if (p.empty()) continue;
     const auto h = layout.halfedge_handle(l_e, 0);
     const std::string name = "layout edge " + std::to_string(l_e.idx());
-    if (p.front() != embedding.landmark(layout.from_vertex_handle(h).idx()) ||
-        p.back() != embedding.landmark(layout.to_vertex_handle(h).idx()))
+    if (p.front() != net.landmarks[layout.from_vertex_handle(h).idx()] ||
+        p.back() != net.landmarks[layout.to_vertex_handle(h).idx()])
       problems.push_back(name + ": path does not join its landmarks");
     for (size_t i = 0; i + 1 < p.size(); ++i)
       if (!edges.count(undirected(p[i], p[i + 1])))
@@ -57,7 +57,7 @@ std::vector<std::string> check_paths(const Embedding& embedding) {
     for (int k = 0; k < 3; ++k) vertex_normal[v[k]] += n;
   }
   for (auto l_v : layout.vertices()) {
-    const int t_v = embedding.landmark(l_v.idx());
+    const int t_v = net.landmarks[l_v.idx()];
     const Eigen::Vector3d n = vertex_normal[t_v].normalized();
     Eigen::Vector3d u = n.unitOrthogonal();
     const Eigen::Vector3d w = n.cross(u);
@@ -65,7 +65,7 @@ std::vector<std::string> check_paths(const Embedding& embedding) {
     std::vector<int> layout_order;
     for (auto l_h : layout.voh_ccw_range(l_v)) {
       const int l_e = layout.edge_handle(l_h).idx();
-      const auto& p = embedding.path(l_e);
+      const auto& p = net.paths[l_e];
       if (p.empty()) continue;
       const int next = p.front() == t_v ? p[1] : p[p.size() - 2];
       const Eigen::Vector3d d = mesh.position(next) - mesh.position(t_v);
@@ -85,21 +85,21 @@ std::vector<std::string> check_paths(const Embedding& embedding) {
   return problems;
 }
 
-double recomputed_cost(const Embedding& embedding) {
+double recomputed_cost(const PathNetwork& net) {
   double cost = 0;
-  for (int l_e = 0; l_e < embedding.num_layout_edges(); ++l_e) {
-    const auto& p = embedding.path(l_e);
+  for (int l_e = 0; l_e < static_cast<int>(net.paths.size()); ++l_e) {
+    const auto& p = net.paths[l_e];
     for (size_t i = 0; i + 1 < p.size(); ++i)
-      cost += (embedding.mesh().position(p[i + 1]) - embedding.mesh().position(p[i])).norm();
+      cost += (net.mesh.position(p[i + 1]) - net.mesh.position(p[i])).norm();
   }
   return cost;
 }
 
-Regions face_regions(const Embedding& embedding) {
-  const RefinableMesh& mesh = embedding.mesh();
+Regions face_regions(const PathNetwork& net) {
+  const RefinableMesh& mesh = net.mesh;
   std::set<std::pair<int, int>> cut;
-  for (int l_e = 0; l_e < embedding.num_layout_edges(); ++l_e) {
-    const auto& p = embedding.path(l_e);
+  for (int l_e = 0; l_e < static_cast<int>(net.paths.size()); ++l_e) {
+    const auto& p = net.paths[l_e];
     for (size_t i = 0; i + 1 < p.size(); ++i) cut.insert(undirected(p[i], p[i + 1]));
   }
   std::map<std::pair<int, int>, std::vector<int>> faces_of_edge;

@@ -5,6 +5,8 @@
 #include "embed/patches.hpp"
 #include "embed/problem.hpp"
 #include "embed/shapes.hpp"
+#include "embed/smoothing.hpp"
+#include "invariants.hpp"
 #include "quad/patch_parametrization.hpp"
 #include "quad/quad_mesh.hpp"
 #include "test_util.hpp"
@@ -146,7 +148,7 @@ double max_distance_to_target(const quad::QuadMesh& m, const RefinableMesh& targ
 struct Embedded {
   LayoutMesh layout;
   std::unique_ptr<Embedding> embedding;
-  Patches patches;
+  PathNetwork network;
 };
 
 Embedded embed_greedy_on(const PolygonSoup& target, const PolygonSoup& layout_soup,
@@ -156,8 +158,8 @@ Embedded embed_greedy_on(const PolygonSoup& target, const PolygonSoup& layout_so
   e.embedding = std::make_unique<Embedding>(e.layout, RefinableMesh(target), nearest_vertices(target, layout_soup));
   const GreedyResult r = embed_greedy(*e.embedding, {algorithm});
   REQUIRE(r.complete);
-  e.patches = compute_patches(*e.embedding);
-  REQUIRE(check_patches(*e.embedding, e.patches).empty());
+  REQUIRE(check_patches(*e.embedding, compute_patches(*e.embedding)).empty());
+  e.network = make_path_network(*e.embedding);
   return e;
 }
 
@@ -168,7 +170,7 @@ TEST_CASE("make_quad_mesh: cube layout on a sphere", "[quad]") {
   const Embedded e = embed_greedy_on(sphere, shapes::cube_layout());
   quad::QuadMeshOptions options;
   options.edge_length = 0.2;
-  const auto r = quad::make_quad_mesh(*e.embedding, e.patches, options);
+  const auto r = quad::make_quad_mesh(e.network, options);
   check_structure(r, e.layout, false);
   REQUIRE(!r.layout.split);
   REQUIRE(r.num_chords == 3);  // a cube has three belts of parallel edges
@@ -182,7 +184,7 @@ TEST_CASE("make_quad_mesh: cube layout on a sphere", "[quad]") {
     REQUIRE(n.dot(p[q[0]] + p[q[1]] + p[q[2]] + p[q[3]]) > 0);
   }
   REQUIRE(max_distance_to_target(r.mesh, e.embedding->mesh()) < 1e-6 * 2 * std::sqrt(3.0));
-  const auto quality = quad::measure_quality(r.mesh, 6, e.embedding->mesh(), e.patches.face_patch);
+  const auto quality = quad::measure_quality(r.mesh, 6, e.network.mesh, e.network.face_patch);
   REQUIRE(quality.flipped_quads == 0);
   REQUIRE(quality.degenerate_quads == 0);
   REQUIRE(quality.min_scaled_jacobian > 0.3);
@@ -197,7 +199,7 @@ TEST_CASE("make_quad_mesh: --faces picks counts close to the request", "[quad]")
     INFO(request);
     quad::QuadMeshOptions options;
     options.faces = request;
-    const auto r = quad::make_quad_mesh(*e.embedding, e.patches, options);
+    const auto r = quad::make_quad_mesh(e.network, options);
     check_structure(r, e.layout, false);
     // Three chords with counts n1, n2, n3 give 2(n1 n2 + n2 n3 + n3 n1) quads;
     // equal counts n give 6 n^2, so the nearest such count is within a step.
@@ -213,9 +215,9 @@ TEST_CASE("make_quad_mesh: cube layout on a non-convex genus-0 shape", "[quad]")
   const Embedded e = embed_greedy_on(blob, shapes::cube_layout());
   quad::QuadMeshOptions options;
   options.edge_length = 0.1;
-  const auto r = quad::make_quad_mesh(*e.embedding, e.patches, options);
+  const auto r = quad::make_quad_mesh(e.network, options);
   check_structure(r, e.layout, false);
-  const auto quality = quad::measure_quality(r.mesh, 6, e.embedding->mesh(), e.patches.face_patch);
+  const auto quality = quad::measure_quality(r.mesh, 6, e.network.mesh, e.network.face_patch);
   REQUIRE(quality.flipped_quads == 0);
   REQUIRE(quality.degenerate_quads == 0);
   REQUIRE(max_distance_to_target(r.mesh, e.embedding->mesh()) < 1e-6 * 3);
@@ -226,11 +228,11 @@ TEST_CASE("make_quad_mesh: triangle layout through the n-gon split", "[quad]") {
   const Embedded e = embed_greedy_on(sphere, shapes::tetrahedron_layout());
   quad::QuadMeshOptions options;
   options.edge_length = 0.15;
-  const auto r = quad::make_quad_mesh(*e.embedding, e.patches, options);
+  const auto r = quad::make_quad_mesh(e.network, options);
   REQUIRE(r.layout.split);
   check_structure(r, e.layout, false);
   REQUIRE(r.layout.patches.size() == 12);
-  const auto quality = quad::measure_quality(r.mesh, 12, e.embedding->mesh(), e.patches.face_patch);
+  const auto quality = quad::measure_quality(r.mesh, 12, e.network.mesh, e.network.face_patch);
   REQUIRE(quality.flipped_quads == 0);
   // Valence 3 at the 4 landmarks and the 4 face centres, 4 elsewhere.
   REQUIRE(quality.irregular_valences == std::vector<std::pair<int, int>>{{3, 8}});
@@ -247,7 +249,7 @@ TEST_CASE("make_quad_mesh: disk layout on a disk mesh is the grid itself", "[qua
   const Embedded e = embed_greedy_on(grid, layout_soup, GreedyAlgorithm::ShortestFirst);
   quad::QuadMeshOptions options;
   options.edge_length = 1;
-  const auto r = quad::make_quad_mesh(*e.embedding, e.patches, options);
+  const auto r = quad::make_quad_mesh(e.network, options);
   check_structure(r, e.layout, true);
   // Every layout edge is 4 long: 4 x 4 quads per patch, each a unit square
   // of the region [2, 10]^2.
@@ -259,7 +261,7 @@ TEST_CASE("make_quad_mesh: disk layout on a disk mesh is the grid itself", "[qua
     REQUIRE(p.x() >= 2 - 1e-9);
     REQUIRE(p.x() <= 10 + 1e-9);
   }
-  const auto quality = quad::measure_quality(r.mesh, 4, e.embedding->mesh(), e.patches.face_patch);
+  const auto quality = quad::measure_quality(r.mesh, 4, e.network.mesh, e.network.face_patch);
   REQUIRE(quality.min_scaled_jacobian == Approx(1).margin(1e-9));
   REQUIRE(quality.max_angle_deviation_deg == Approx(0).margin(1e-6));
 }
@@ -268,23 +270,114 @@ TEST_CASE("PatchParametrization: every patch is mapped injectively onto its poly
   PolygonSoup blob = shapes::icosphere(10);
   for (auto& p : blob.points) p *= 1 + 0.35 * std::sin(3 * p.x()) * std::cos(2 * p.y() + 1);
   const Embedded e = embed_greedy_on(blob, shapes::cube_layout());
-  const quad::PatchMesh pm = quad::make_patch_mesh(*e.embedding, e.patches);
+  const quad::PatchMesh pm = quad::make_patch_mesh(e.network);
   for (int f = 0; f < 6; ++f) {
-    const quad::PatchParametrization map(pm, f, quad::regular_polygon(4));
-    REQUIRE(map.count_folded() == 0);
+    const quad::PatchParametrization param(pm, f, quad::regular_polygon(4));
+    const DiskMap& map = param.map();
+    REQUIRE(count_folded(map) == 0);
     // Total domain area equals the square's: no overlaps and no gaps.
     double area = 0;
-    for (const auto& t : map.triangles()) {
-      const Eigen::Vector2d a = map.uv()[t[1]] - map.uv()[t[0]], b = map.uv()[t[2]] - map.uv()[t[0]];
+    for (const auto& t : map.triangles) {
+      const Eigen::Vector2d a = map.uv[t[1]] - map.uv[t[0]], b = map.uv[t[2]] - map.uv[t[0]];
       area += 0.5 * (a.x() * b.y() - a.y() * b.x());
     }
     REQUIRE(area == Approx(2.0).epsilon(1e-9));  // square with circumradius 1
     // Lifting a vertex's image gives the vertex back.
-    for (size_t i = 0; i < map.vertices().size(); i += 7) {
-      const auto p = map.lift(map.uv()[i]);
+    for (size_t i = 0; i < map.vertices.size(); i += 7) {
+      const auto p = param.lift(map.uv[i]);
       REQUIRE(p);
-      REQUIRE((p->position - pm.mesh.position(map.vertices()[i])).norm() < 1e-9);
+      REQUIRE((p->position - pm.mesh.position(map.vertices[i])).norm() < 1e-9);
     }
-    REQUIRE(!map.lift({2, 2}));
+    REQUIRE(!param.lift({2, 2}));
   }
+}
+
+namespace {
+
+/// Paths valid (invariants.hpp), patches = disks, one per layout face, and
+/// the network's face labels agree with the regions between the paths.
+void check_network(const PathNetwork& net) {
+  const auto problems = check_paths(net);
+  for (const auto& p : problems) INFO(p);
+  REQUIRE(problems.empty());
+  const Regions regions = face_regions(net);
+  REQUIRE(regions.count == static_cast<int>(net.layout_mesh().n_faces()));
+  for (int e : regions.euler) REQUIRE(e == 1);
+  REQUIRE(net.face_patch.size() == static_cast<size_t>(net.mesh.num_faces()));
+  for (int p : net.face_patch) REQUIRE(p >= 0);
+  // Faces on both sides of a non-path edge carry the same label.
+  const auto on_path = net.edges_on_paths();
+  for (int e = 0; e < net.mesh.num_edges(); ++e) {
+    if (on_path[e] || net.mesh.is_boundary_edge(e)) continue;
+    REQUIRE(net.face_patch[net.mesh.face(2 * e)] == net.face_patch[net.mesh.face(2 * e + 1)]);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("smooth_paths: paths stay valid and homotopic, patches stay disks", "[quad][smooth]") {
+  PolygonSoup blob = shapes::icosphere(10);
+  for (auto& p : blob.points) p *= 1 + 0.35 * std::sin(3 * p.x()) * std::cos(2 * p.y() + 1);
+  for (auto layout : {shapes::cube_layout(), shapes::tetrahedron_layout()}) {
+    Embedded e = embed_greedy_on(blob, layout);
+    const std::vector<int> faces_before = e.network.face_patch;
+    const SmoothingResult r = smooth_paths(e.network, {3});
+    check_network(e.network);
+    REQUIRE(r.retraced == 3 * static_cast<int>(e.layout.n_edges()));
+    REQUIRE(r.length_before == Approx(recomputed_cost(*e.embedding)));
+    REQUIRE(r.length_after == Approx(recomputed_cost(e.network)));
+    // Original faces that no new path crossed keep their patch: the paths
+    // moved inside the union of their two patches only. Faces far from all
+    // paths are such faces; check them.
+    const auto& mesh = e.embedding->mesh();
+    int checked = 0;
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+      const auto v = mesh.face_vertices(f);
+      bool near_path = false;
+      for (int x : v)
+        for (const auto& path : e.network.paths)
+          for (int y : path) near_path |= (mesh.position(x) - e.network.mesh.position(y)).norm() < 0.6;
+      if (near_path) continue;
+      ++checked;
+      REQUIRE(e.network.face_patch[f] == faces_before[f]);
+    }
+    REQUIRE(checked > 0);
+  }
+}
+
+TEST_CASE("smooth_paths: a straight layout on a flat grid stays straight", "[quad][smooth]") {
+  // The disk layout of 2 x 2 quads on a grid: the two interior edges are
+  // straight already; re-tracing the middle of symmetric patches keeps them.
+  PolygonSoup layout_soup;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) layout_soup.points.emplace_back(2 + 4 * i, 2 + 4 * j, 0);
+  auto id = [](int i, int j) { return j * 3 + i; };
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 2; ++i) layout_soup.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+  const PolygonSoup grid = shapes::grid_disk(12, 12);
+  Embedded e = embed_greedy_on(grid, layout_soup, GreedyAlgorithm::ShortestFirst);
+  const SmoothingResult r = smooth_paths(e.network);
+  REQUIRE(r.kept == 3 * 8);  // the 8 boundary edges of the disk layout, every round
+  REQUIRE(r.length_after == Approx(48).epsilon(1e-9));
+  for (const auto& path : e.network.paths)
+    for (int v : path) {
+      const auto& p = e.network.mesh.position(v);
+      // On one of the lines x = 2, 6, 10 or y = 2, 6, 10.
+      const bool on_line = std::abs(std::fmod(p.x() - 2, 4.0)) < 1e-9 || std::abs(std::fmod(p.y() - 2, 4.0)) < 1e-9;
+      REQUIRE(on_line);
+    }
+}
+
+TEST_CASE("smooth_paths then make_quad_mesh: no flipped quads on a bumpy shape", "[quad][smooth]") {
+  PolygonSoup blob = shapes::icosphere(10);
+  for (auto& p : blob.points) p *= 1 + 0.35 * std::sin(3 * p.x()) * std::cos(2 * p.y() + 1);
+  Embedded e = embed_greedy_on(blob, shapes::tetrahedron_layout());
+  smooth_paths(e.network);
+  quad::QuadMeshOptions options;
+  options.edge_length = 0.08;
+  const auto r = quad::make_quad_mesh(e.network, options);
+  check_structure(r, e.layout, false);
+  const auto quality = quad::measure_quality(r.mesh, 12, e.network.mesh, e.network.face_patch);
+  REQUIRE(quality.flipped_quads == 0);
+  REQUIRE(max_distance_to_target(r.mesh, e.embedding->mesh()) < 1e-6 * 3);
 }

@@ -60,10 +60,12 @@ public:
   double edge_length(int e) const;
   Eigen::Vector3d edge_midpoint(int e) const;
 
-  /// Splits interior edge e at its midpoint into two, and each of its two
-  /// triangles into two. Returns the new vertex. Edge e keeps the half at
-  /// from_vertex(2e); all other element indices stay valid.
-  int split_edge(int e);
+  /// Splits interior edge e into two at from + t (to - from) (from, to of
+  /// halfedge 2e; the midpoint by default), and each of its two triangles
+  /// into two. Returns the new vertex. Edge e keeps the half at
+  /// from_vertex(2e); the two new faces are num_faces() and num_faces() + 1
+  /// from before the call; all other element indices stay valid.
+  int split_edge(int e, double t = 0.5);
   /// Restores the connectivity from before the most recent split_edge.
   void undo_split();
   int num_splits() const { return static_cast<int>(splits_.size()); }

@@ -4,31 +4,31 @@
 
 namespace embed::io {
 
-LabeledSurface refined_surface(const Embedding& embedding, const Patches* patches) {
-  const RefinableMesh& mesh = embedding.mesh();
+LabeledSurface refined_surface(const PathNetwork& network) {
+  const RefinableMesh& mesh = network.mesh;
   LabeledSurface surface;
   surface.points.reserve(mesh.num_vertices());
   for (int v = 0; v < mesh.num_vertices(); ++v) surface.points.push_back(mesh.position(v));
   surface.triangles.reserve(mesh.num_faces());
   for (int f = 0; f < mesh.num_faces(); ++f) surface.triangles.push_back(mesh.face_vertices(f));
-  if (patches) surface.face_labels = patches->face_patch;
+  surface.face_labels = network.face_patch;
   return surface;
 }
 
-LabeledPolylines path_polylines(const Embedding& embedding) {
+LabeledPolylines path_polylines(const PathNetwork& network) {
   LabeledPolylines lines;
   std::unordered_map<int, int> point_of_vertex;
-  for (int l_e = 0; l_e < embedding.num_layout_edges(); ++l_e) {
-    const auto& path = embedding.path(l_e);
+  for (size_t l_e = 0; l_e < network.paths.size(); ++l_e) {
+    const auto& path = network.paths[l_e];
     if (path.empty()) continue;
     std::vector<int> line;
     for (int v : path) {
       auto [it, inserted] = point_of_vertex.emplace(v, static_cast<int>(lines.points.size()));
-      if (inserted) lines.points.push_back(embedding.mesh().position(v));
+      if (inserted) lines.points.push_back(network.mesh.position(v));
       line.push_back(it->second);
     }
     lines.lines.push_back(std::move(line));
-    lines.line_ids.push_back(l_e);
+    lines.line_ids.push_back(static_cast<int>(l_e));
   }
   return lines;
 }

@@ -9,8 +9,7 @@
 // one by splitting every n-gon into n quads around a centre point (corner,
 // edge midpoint, centre, previous edge midpoint), as one Catmull-Clark step
 // would: then every sub-patch is a quad and the counts stay consistent.
-#include "embed/embedding.hpp"
-#include "embed/patches.hpp"
+#include "embed/path_network.hpp"
 
 #include <Eigen/Core>
 #include <array>
@@ -26,6 +25,11 @@ struct QuadMeshOptions {
   /// If > 0, choose the edge length so that the quad count is as close to
   /// this as the integer counts allow (edge_length is then ignored).
   int faces = 0;
+  /// Passes of relaxation after resampling: each point inside a patch (not
+  /// on a layout edge, not a layout node) moves to the mean of its
+  /// neighbours, projected back onto the target, whenever that does not
+  /// lower the worst scaled Jacobian of its quads. 0 keeps the raw grid.
+  int relax_iterations = 20;
 };
 
 /// The quad layout the mesh is built on: the input layout, or its n-gon split.
@@ -46,6 +50,8 @@ struct QuadMesh {
   std::vector<std::array<int, 4>> quads;       ///< counter-clockwise seen from outside
   std::vector<int> quad_patch;                 ///< sub-patch of each quad (index into QuadLayout::patches)
   std::vector<int> node_points;                ///< point of each quad-layout node
+  /// Per point: on a layout edge or a node; those stay where the paths put them.
+  std::vector<char> point_on_layout;
 };
 
 struct QuadMeshResult {
@@ -57,13 +63,13 @@ struct QuadMeshResult {
   double edge_length = 0;  ///< the edge length the counts were chosen from
   int uniform_weight_patches = 0;  ///< patches whose mean-value map folded
   int dividing_edges_split = 0;
+  int relaxation_moves = 0;  ///< accepted point moves over all passes
   std::vector<std::string> notices;  ///< fallbacks taken, for the user
 };
 
-/// @pre embedding.is_complete(), patches valid.
+/// @pre network.is_complete(), patches valid.
 /// @throw std::runtime_error if a patch cannot be mapped injectively.
-QuadMeshResult make_quad_mesh(const embed::Embedding& embedding, const embed::Patches& patches,
-                              const QuadMeshOptions& options = {});
+QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshOptions& options = {});
 
 /// Quality figures of a quad mesh.
 struct QuadQuality {
@@ -87,7 +93,7 @@ struct QuadQuality {
 /// ((e_next x e_prev) . n) / (|e_next| |e_prev|), n the mean target normal of its points.
 std::vector<double> scaled_jacobians(const QuadMesh& mesh);
 
-/// `target` and `face_patch` as in embed::Patches: faces outside every patch
+/// `target` and `face_patch` as in embed::PathNetwork: faces outside every patch
 /// (beyond a disk layout) are not part of the Hausdorff comparison.
 QuadQuality measure_quality(const QuadMesh& mesh, int patch_count, const embed::RefinableMesh& target,
                             const std::vector<int>& face_patch);
