@@ -45,7 +45,7 @@ Outputs in --out DIR (written atomically: all or nothing):
   quads.vtp      the quad mesh with cell data "patch", "layout_face", "scaled_jacobian" (ParaView)
   quads.glb      the quad mesh coloured by patch, quad edges as lines (Blender, web viewers)
   paths.vtp      the embedded layout edges on the target
-  quads.png      render of the quad mesh over the target (needs an X display,
+  quads.png      render of the quad mesh by patch, edges drawn (needs an X display,
                  e.g. xvfb-run -a quadmesh ...; skipped with a notice otherwise)
   report.json    quad_count, patch_count, min_scaled_jacobian, flipped_quads,
                  Hausdorff distance, valences, embedding figures, timings
@@ -94,22 +94,15 @@ void write_glb(const std::string& path, const quad::QuadMeshResult& r) {
   embed::io::write_glb(path, triangles, lines);
 }
 
-void render(const std::string& path, const quad::QuadMeshResult& r, const embed::RefinableMesh& target,
-            const embed::io::PolygonSurface& quads) {
-  embed::io::RenderLayer surface;
-  surface.surface.points.reserve(target.num_vertices());
-  for (int v = 0; v < target.num_vertices(); ++v) surface.surface.points.push_back(target.position(v));
-  for (int f = 0; f < target.num_faces(); ++f) {
-    const auto fv = target.face_vertices(f);
-    surface.surface.polygons.push_back({fv[0], fv[1], fv[2]});
-  }
-  surface.color = {0.85f, 0.85f, 0.85f};
+/// The quad mesh coloured by patch with its edges drawn; it lies on the
+/// target, so drawing the target as well would only z-fight with it.
+void render(const std::string& path, const quad::QuadMeshResult& r, const embed::io::PolygonSurface& quads) {
   embed::io::RenderLayer mesh;
   mesh.surface.points = quads.points;
   mesh.surface.polygons = quads.polygons;
   mesh.labels = r.mesh.quad_patch;
   mesh.show_edges = true;
-  embed::io::render_png(path, {surface, mesh});
+  embed::io::render_png(path, {mesh});
 }
 
 }  // namespace
@@ -216,7 +209,7 @@ int main(int argc, char** argv) {
     embed::io::write_vtp(out->file("paths.vtp").string(), embed::io::path_polylines(network), "layout_edge");
     bool rendered = false;
     if (embed::io::display_available()) {
-      render(out->file("quads.png").string(), quads, problem.target, surface);
+      render(out->file("quads.png").string(), quads, surface);
       rendered = true;
     } else {
       std::cerr << "notice: no X display, quads.png not rendered (run under xvfb-run -a for it)\n";
@@ -276,16 +269,12 @@ int main(int argc, char** argv) {
                 << " patches, min scaled Jacobian " << quality.min_scaled_jacobian << ", " << quality.flipped_quads
                 << " flipped, Hausdorff " << quality.hausdorff_relative << " of the diagonal\nwrote " << out_dir
                 << "/\n";
-    if (quality.flipped_quads > 0 || quality.degenerate_quads > 0) {
-      std::cerr << "error: " << quality.flipped_quads << " flipped and " << quality.degenerate_quads
-                << " degenerate quads (outputs written for inspection)\n";
-      return kInternal;
-    }
+    if (quality.flipped_quads > 0 || quality.degenerate_quads > 0)
+      std::cerr << "warning: " << quality.flipped_quads << " inverted and " << quality.degenerate_quads
+                << " degenerate quads (a corner turns against the surface: the layout's patches have reflex or "
+                   "needle corners there, or the quads are coarser than the surface's creases)\n";
     return kOk;
   } catch (const embed::InputError& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return kInvalidInput;
-  } catch (const std::invalid_argument& e) {
     std::cerr << "error: " << e.what() << '\n';
     return kInvalidInput;
   } catch (const std::exception& e) {

@@ -2,10 +2,8 @@
 
 #include "quad/patch_parametrization.hpp"
 
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Simple_cartesian.h>
+#include "embed/errors.hpp"
+
 
 #include <algorithm>
 #include <cmath>
@@ -85,86 +83,6 @@ double mean_original_edge_length(const embed::RefinableMesh& mesh) {
     }
   }
   return count > 0 ? sum / count : all / mesh.num_edges();
-}
-
-/// Scaled Jacobian of quad q (as scaled_jacobians()) with point v moved to p, normal n.
-double scaled_jacobian_with(const QuadMesh& m, const std::array<int, 4>& q, int v, const Eigen::Vector3d& p,
-                            const Eigen::Vector3d& n) {
-  auto pos = [&](int i) -> const Eigen::Vector3d& { return q[i] == v ? p : m.points[q[i]]; };
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
-  for (int i : q) normal += i == v ? n : m.point_normals[i];
-  normal.normalize();
-  double worst = 1;
-  for (int k = 0; k < 4; ++k) {
-    const Eigen::Vector3d a = pos((k + 1) % 4) - pos(k), b = pos((k + 3) % 4) - pos(k);
-    const double denom = a.norm() * b.norm();
-    worst = std::min(worst, denom > 0 ? a.cross(b).dot(normal) / denom : 0.0);
-  }
-  return worst;
-}
-
-using Kernel = CGAL::Simple_cartesian<double>;
-using Triangles = std::vector<Kernel::Triangle_3>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, CGAL::AABB_triangle_primitive<Kernel, Triangles::const_iterator>>>;
-
-/// Gauss-Seidel passes of projected Laplacian smoothing with a quality guard.
-int relax(QuadMesh& m, const embed::RefinableMesh& target, int iterations) {
-  if (iterations <= 0) return 0;
-  Triangles triangles;
-  triangles.reserve(target.num_faces());
-  auto point = [](const Eigen::Vector3d& p) { return Kernel::Point_3(p.x(), p.y(), p.z()); };
-  for (int f = 0; f < target.num_faces(); ++f) {
-    const auto v = target.face_vertices(f);
-    triangles.emplace_back(point(target.position(v[0])), point(target.position(v[1])), point(target.position(v[2])));
-  }
-  Tree tree(triangles.begin(), triangles.end());
-  tree.accelerate_distance_queries();
-
-  const int n = static_cast<int>(m.points.size());
-  std::vector<std::vector<int>> neighbours(n), quads_at(n);
-  for (size_t i = 0; i < m.quads.size(); ++i)
-    for (int k = 0; k < 4; ++k) {
-      const int a = m.quads[i][k], b = m.quads[i][(k + 1) % 4];
-      neighbours[a].push_back(b);
-      neighbours[b].push_back(a);
-      quads_at[a].push_back(static_cast<int>(i));
-    }
-  int moves = 0;
-  for (int it = 0; it < iterations; ++it) {
-    int moved = 0;
-    for (int v = 0; v < n; ++v) {
-      if (m.point_on_layout[v]) continue;
-      auto& nb = neighbours[v];
-      std::sort(nb.begin(), nb.end());
-      nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      double spacing = 0;
-      for (int w : nb) {
-        mean += m.points[w];
-        spacing += (m.points[w] - m.points[v]).norm();
-      }
-      mean /= static_cast<double>(nb.size());
-      spacing /= static_cast<double>(nb.size());
-      const auto [closest, primitive] = tree.closest_point_and_primitive(point(mean));
-      const Eigen::Vector3d p(closest.x(), closest.y(), closest.z());
-      // A projection far from the mean has jumped to another sheet (a thin fin).
-      if ((p - mean).norm() > 0.5 * spacing || (p - m.points[v]).norm() < 1e-12 * spacing) continue;
-      const int face = static_cast<int>(primitive - triangles.begin());
-      const Eigen::Vector3d normal = target.face_area_normal(face).normalized();
-      double before = 1, after = 1;
-      for (int q : quads_at[v]) {
-        before = std::min(before, scaled_jacobian_with(m, m.quads[q], v, m.points[v], m.point_normals[v]));
-        after = std::min(after, scaled_jacobian_with(m, m.quads[q], v, p, normal));
-      }
-      if (after < before) continue;
-      m.points[v] = p;
-      m.point_normals[v] = normal;
-      ++moved;
-    }
-    moves += moved;
-    if (moved == 0) break;
-  }
-  return moves;
 }
 
 }  // namespace
@@ -335,18 +253,17 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
   }
   result.edge_length = edge_length;
   const std::vector<int> counts = counts_for(edge_length);
-  constexpr long long kMaxQuads = 50'000'000;
+  constexpr long long kMaxQuads = 20'000'000;
   if (quad_count(counts) > kMaxQuads)
-    throw std::invalid_argument("edge length " + std::to_string(edge_length) + " would give " +
+    throw embed::InputError("edge length " + std::to_string(edge_length) + " would give " +
                                 std::to_string(quad_count(counts)) + " quads (limit " +
                                 std::to_string(kMaxQuads) + ")");
 
   // Points: nodes, then the interior samples of every segment, then grids.
   QuadMesh& qm = result.mesh;
-  auto add_point = [&](const SurfacePoint& p, bool on_layout) {
+  auto add_point = [&](const SurfacePoint& p) {
     qm.points.push_back(p.position);
     qm.point_normals.push_back(p.normal);
-    qm.point_on_layout.push_back(on_layout);
     return static_cast<int>(qm.points.size()) - 1;
   };
   const embed::RefinableMesh& mesh = network.mesh;
@@ -356,11 +273,11 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
     const int t_v = network.landmarks[v];
     p.position = mesh.position(t_v);
     p.normal = mesh.vertex_normal(t_v).normalized();
-    qm.node_points[v] = add_point(p, true);
+    qm.node_points[v] = add_point(p);
   }
   if (split) {
-    for (int e = 0; e < num_e; ++e) qm.node_points[num_v + e] = add_point(path_point(network, e, 0.5), true);
-    for (int f = 0; f < num_f; ++f) qm.node_points[num_v + num_e + f] = add_point(*maps[f].lift({0, 0}), true);
+    for (int e = 0; e < num_e; ++e) qm.node_points[num_v + e] = add_point(path_point(network, e, 0.5));
+    for (int f = 0; f < num_f; ++f) qm.node_points[num_v + num_e + f] = add_point(*maps[f].lift({0, 0}));
   }
   std::vector<std::vector<int>> segment_points(segments.size());
   for (size_t i = 0; i < segments.size(); ++i) {
@@ -369,11 +286,11 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
     for (int k = 1; k < n; ++k) {
       const double s = double(k) / n;
       if (seg.layout_edge >= 0) {
-        segment_points[i].push_back(add_point(path_point(network, seg.layout_edge, seg.t0 + s * (seg.t1 - seg.t0)), true));
+        segment_points[i].push_back(add_point(path_point(network, seg.layout_edge, seg.t0 + s * (seg.t1 - seg.t0))));
       } else {
         const auto p = maps[seg.face].lift(seg.uv0 + s * (seg.uv1 - seg.uv0));
         if (!p) throw std::logic_error("spoke sample outside its patch");
-        segment_points[i].push_back(add_point(*p, false));  // a spoke: inside the layout face
+        segment_points[i].push_back(add_point(*p));
       }
     }
   }
@@ -405,7 +322,7 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
                                      u * v * s.domain[2] + (1 - u) * v * s.domain[3];
           const auto p = maps[s.face].lift(uv);
           if (!p) throw std::logic_error("grid sample outside its patch");
-          at(i, j) = add_point(*p, false);
+          at(i, j) = add_point(*p);
         }
       }
     }
@@ -415,7 +332,6 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
         qm.quad_patch.push_back(static_cast<int>(sp));
       }
   }
-  result.relaxation_moves = relax(qm, network.mesh, options.relax_iterations);
   return result;
 }
 

@@ -368,6 +368,8 @@ void render_png(const std::string& path, const std::vector<RenderLayer>& layers,
   camera->SetViewUp(up.x(), up.y(), up.z());
   camera->OrthogonalizeViewUp();
   renderer->ResetCamera();
+  // ResetCamera fits the bounding sphere, which a shape fills only partly.
+  camera->Zoom(1.4);
 
   // Not vtkNew: without a rendering backend the factory returns null.
   auto window = vtkSmartPointer<vtkRenderWindow>::Take(vtkRenderWindow::New());

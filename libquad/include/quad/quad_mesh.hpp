@@ -25,11 +25,6 @@ struct QuadMeshOptions {
   /// If > 0, choose the edge length so that the quad count is as close to
   /// this as the integer counts allow (edge_length is then ignored).
   int faces = 0;
-  /// Passes of relaxation after resampling: each point inside a patch (not
-  /// on a layout edge, not a layout node) moves to the mean of its
-  /// neighbours, projected back onto the target, whenever that does not
-  /// lower the worst scaled Jacobian of its quads. 0 keeps the raw grid.
-  int relax_iterations = 20;
 };
 
 /// The quad layout the mesh is built on: the input layout, or its n-gon split.
@@ -50,8 +45,6 @@ struct QuadMesh {
   std::vector<std::array<int, 4>> quads;       ///< counter-clockwise seen from outside
   std::vector<int> quad_patch;                 ///< sub-patch of each quad (index into QuadLayout::patches)
   std::vector<int> node_points;                ///< point of each quad-layout node
-  /// Per point: on a layout edge or a node; those stay where the paths put them.
-  std::vector<char> point_on_layout;
 };
 
 struct QuadMeshResult {
@@ -63,12 +56,12 @@ struct QuadMeshResult {
   double edge_length = 0;  ///< the edge length the counts were chosen from
   int uniform_weight_patches = 0;  ///< patches whose mean-value map folded
   int dividing_edges_split = 0;
-  int relaxation_moves = 0;  ///< accepted point moves over all passes
   std::vector<std::string> notices;  ///< fallbacks taken, for the user
 };
 
 /// @pre network.is_complete(), patches valid.
-/// @throw std::runtime_error if a patch cannot be mapped injectively.
+/// @throw embed::InputError if the edge length asks for more than 20 million quads;
+/// std::runtime_error if a patch cannot be mapped injectively.
 QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshOptions& options = {});
 
 /// Quality figures of a quad mesh.

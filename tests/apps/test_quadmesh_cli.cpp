@@ -1,0 +1,174 @@
+// End-to-end tests of the `quadmesh` program: outputs, report, refusals.
+#include "embed/shapes.hpp"
+#include "test_util.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+#include <tiny_gltf.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+using namespace embed;
+using namespace embed::testing;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunResult {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+RunResult run(const std::string& args, const TempDir& dir) {
+  const std::string log = dir.file("log.txt");
+  // No display: the PNG is skipped with a notice (rendering has its own test under xvfb).
+  const int status =
+      std::system(("env -u DISPLAY " + std::string(QUADMESH_EXE) + " " + args + " > " + log + " 2>&1").c_str());
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+}
+
+const std::string kExample = std::string(LE_SOURCE_DIR) + "/examples/fish/";
+
+nlohmann::json read_report(const std::string& out) {
+  std::ifstream in(fs::path(out) / "report.json");
+  return nlohmann::json::parse(in);
+}
+
+/// Quads of an OBJ written by quadmesh (0-based), and its vertex count.
+std::vector<std::vector<int>> read_obj_faces(const std::string& path, int* num_vertices) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<std::vector<int>> faces;
+  *num_vertices = 0;
+  while (std::getline(in, line)) {
+    std::istringstream s(line);
+    std::string tag;
+    s >> tag;
+    if (tag == "v") ++*num_vertices;
+    if (tag != "f") continue;
+    std::vector<int> f;
+    int i;
+    while (s >> i) f.push_back(i - 1);
+    faces.push_back(f);
+  }
+  return faces;
+}
+
+}  // namespace
+
+TEST_CASE("quadmesh: the bundled example gives a closed quad mesh with one patch per split face", "[apps]") {
+  TempDir dir;
+  const std::string out = dir.file("out");
+  const auto r = run("--layout " + kExample + "fish_layout.obj " + kExample + "fish.obj --algo kraevoy --out " + out, dir);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  for (const char* name : {"quads.obj", "quads.vtp", "quads.glb", "paths.vtp", "report.json"})
+    REQUIRE(fs::file_size(fs::path(out) / name) > 0);
+  REQUIRE(!fs::exists(fs::path(out) / "quads.png"));
+  REQUIRE(r.output.find("quads.png not rendered") != std::string::npos);
+
+  const auto report = read_report(out);
+  int num_vertices = 0;
+  const auto faces = read_obj_faces((fs::path(out) / "quads.obj").string(), &num_vertices);
+  REQUIRE(report["quad_count"].get<size_t>() == faces.size());
+  // The fish layout has 8 triangles, 100 quads and 4 pentagons: split into
+  // 8*3 + 100*4 + 4*5 quad patches.
+  REQUIRE(report["patch_count"] == 444);
+  REQUIRE(report["quad_layout"]["split_ngons"] == true);
+  // Closed surface of genus 0: V - E + F = 2, each edge in two quads.
+  std::map<std::pair<int, int>, int> uses;
+  for (const auto& f : faces) {
+    REQUIRE(f.size() == 4);
+    for (int k = 0; k < 4; ++k) ++uses[{std::min(f[k], f[(k + 1) % 4]), std::max(f[k], f[(k + 1) % 4])}];
+  }
+  for (const auto& [e, n] : uses) REQUIRE(n == 2);
+  REQUIRE(num_vertices - static_cast<long>(uses.size()) + static_cast<long>(faces.size()) == 2);
+  for (const char* key : {"min_scaled_jacobian", "flipped_quads", "hausdorff_relative", "irregular_vertices"})
+    REQUIRE(report.contains(key));
+  REQUIRE(report["smoothing"]["retraced"].get<int>() > 0);
+
+  // The glTF loads: two triangles per quad.
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  REQUIRE(loader.LoadBinaryFromFile(&model, &err, &warn, (fs::path(out) / "quads.glb").string()));
+  size_t triangles = 0;
+  for (const auto& mesh : model.meshes)
+    for (const auto& p : mesh.primitives)
+      if (p.mode == TINYGLTF_MODE_TRIANGLES) triangles += model.accessors[p.indices].count / 3;
+  REQUIRE(triangles == 2 * faces.size());
+}
+
+TEST_CASE("quadmesh: cube layout on a sphere, --faces and --edge-length", "[apps]") {
+  TempDir dir;
+  const std::string sphere = write_obj(dir.file("sphere.obj"), shapes::icosphere(8));
+  const std::string cube = write_obj(dir.file("cube.obj"), shapes::cube_layout());
+  SECTION("--edge-length") {
+    // Cube edges on the unit sphere are acos(1/3) = 1.23 long: 0.2 gives 6 per edge.
+    const auto r = run("--layout " + cube + " " + sphere + " --edge-length 0.2 --out " + dir.file("a"), dir);
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    const auto report = read_report(dir.file("a"));
+    REQUIRE(report["quad_count"] == 6 * 36);
+    REQUIRE(report["patch_count"] == 6);
+    REQUIRE(report["flipped_quads"] == 0);
+    REQUIRE(report["min_scaled_jacobian"].get<double>() > 0.3);
+    REQUIRE(report["irregular_vertices"] == nlohmann::json{{"3", 8}});
+  }
+  SECTION("--faces") {
+    const auto r = run("--layout " + cube + " " + sphere + " --faces 600 --out " + dir.file("b"), dir);
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    // 6 n^2 with n = 10 is exactly 600.
+    REQUIRE(read_report(dir.file("b"))["quad_count"] == 600);
+  }
+}
+
+TEST_CASE("quadmesh: refusals exit with 2 and write nothing", "[apps]") {
+  TempDir dir;
+  const std::string sphere = write_obj(dir.file("sphere.obj"), shapes::icosphere(8));
+  const std::string cube = write_obj(dir.file("cube.obj"), shapes::cube_layout());
+  const std::string out = dir.file("out");
+  auto refused = [&](const std::string& args, const std::string& message) {
+    const auto r = run(args + " --out " + out, dir);
+    INFO(r.output);
+    REQUIRE(r.exit_code == 2);
+    REQUIRE(r.output.find(message) != std::string::npos);
+    REQUIRE(!fs::exists(out));
+  };
+  SECTION("a layout face of degree 2") {
+    const std::string bad = write_text(dir.file("bad.obj"), "v 0 0 1\nv 0 1 0\nv 1 0 0\nf 1 2 3\nf 1 2\n");
+    refused("--layout " + bad + " " + sphere, "line 5: face has 2 vertices");
+  }
+  SECTION("edge length zero or negative") {
+    refused("--layout " + cube + " " + sphere + " --edge-length 0", "--edge-length must be a positive length");
+    refused("--layout " + cube + " " + sphere + " --edge-length -1", "--edge-length must be a positive length");
+  }
+  SECTION("a layout that cannot be embedded") {
+    // Seeded random landmarks on which shortest-first blocks an edge.
+    const PolygonSoup s = shapes::icosphere(8);
+    std::string lm;
+    for (int v : shapes::random_vertices(8, static_cast<int>(s.points.size()), 3)) lm += std::to_string(v) + "\n";
+    refused("--layout " + cube + " " + sphere + " --landmarks " + write_text(dir.file("lm.txt"), lm) +
+                " --algo greedy --keep-orientation",
+            "cannot embed layout");
+  }
+  SECTION("an empty target") {
+    refused("--layout " + cube + " " + write_text(dir.file("empty.obj"), ""), "empty.obj");
+  }
+}
+
+TEST_CASE("quadmesh: usage errors exit with 1", "[apps]") {
+  TempDir dir;
+  REQUIRE(run("--faces 10 --edge-length 0.1 --layout a.obj b.obj", dir).exit_code == 1);
+  REQUIRE(run("", dir).exit_code == 1);
+  REQUIRE(run("--help", dir).exit_code == 0);
+}
