@@ -4,12 +4,17 @@
 //   ablation  B&B per case with each feature switched off in turn (paper
 //             Fig. 12), a table of times to proof and a PNG of the share of
 //             cases finished over time
+//   quad      embedding (--embed-algo), smoothing, quad mesh and its quality,
+//             with and without smoothing, one row each
 // Not a test: numbers go to docs/BENCHMARKS.md.
 #include "embed/branch_and_bound.hpp"
 #include "embed/greedy.hpp"
 #include "embed/io/bounds_plot.hpp"
 #include "embed/problem.hpp"
+#include "embed/run.hpp"
 #include "embed/shapes.hpp"
+#include "embed/smoothing.hpp"
+#include "quad/quad_mesh.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -133,6 +138,44 @@ void run_bnb(const std::vector<Case>& cases, const embed::BranchAndBoundSettings
   }
 }
 
+void run_quad(const std::vector<Case>& cases, const std::string& algo_name, double time_limit_s) {
+  std::printf("%-32s %-6s %8s %8s %8s %8s %8s %7s %8s %8s %6s %10s\n", "case", "smooth", "embed_s", "smooth_s",
+              "quad_s", "qual_s", "quads", "patches", "min_SJ", "mean_SJ", "inv", "hausdorff");
+  for (const auto& c : cases) {
+    const embed::Problem problem = c.load();
+    embed::Embedding embedding(problem.layout, problem.target, problem.landmarks);
+    embed::EmbedSettings settings;
+    settings.algorithm = *embed::parse_algorithm(algo_name);
+    settings.branch_and_bound.time_limit_s = time_limit_s;
+    settings.branch_and_bound.threads = 1;
+    const embed::EmbedResult embedded = embed::run_embedding(embedding, settings);
+    if (!embedded.complete) {
+      std::printf("%-32s %s: no complete embedding\n", c.name.c_str(), algo_name.c_str());
+      continue;
+    }
+    for (bool smooth : {true, false}) {
+      embed::PathNetwork network = embed::make_path_network(embedding);
+      const double smooth_s = smooth ? embed::smooth_paths(network).seconds : 0.0;
+      try {
+        auto t = std::chrono::steady_clock::now();
+        const quad::QuadMeshResult q = quad::make_quad_mesh(network);
+        const double quad_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+        t = std::chrono::steady_clock::now();
+        const quad::QuadQuality quality = quad::measure_quality(q.mesh, static_cast<int>(q.layout.patches.size()),
+                                                                network.mesh, network.face_patch);
+        const double quality_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+        std::printf("%-32s %-6s %8.2f %8.2f %8.3f %8.3f %8d %7d %8.3f %8.3f %6d %10.5f\n", c.name.c_str(),
+                    smooth ? "yes" : "no", embedded.seconds, smooth_s, quad_s, quality_s, quality.quad_count,
+                    quality.patch_count, quality.min_scaled_jacobian, quality.mean_scaled_jacobian,
+                    quality.flipped_quads + quality.degenerate_quads, quality.hausdorff_relative);
+      } catch (const std::exception& e) {
+        std::printf("%-32s %-6s quad mesh failed: %s\n", c.name.c_str(), smooth ? "yes" : "no", e.what());
+      }
+      std::fflush(stdout);
+    }
+  }
+}
+
 void run_ablation(const std::vector<Case>& cases, embed::BranchAndBoundSettings base, const std::string& plot) {
   // As in the paper's ablation, no greedy incumbent, so that only the
   // search's own features are compared.
@@ -192,7 +235,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> algo_names = {"greedy", "praun", "kraevoy", "schreiner"};
   embed::BranchAndBoundSettings bnb;
   bnb.time_limit_s = 60;
-  app.add_option("--mode", mode, "greedy, bnb or ablation")->check(CLI::IsMember({"greedy", "bnb", "ablation"}));
+  app.add_option("--mode", mode, "greedy, bnb, ablation or quad")
+      ->check(CLI::IsMember({"greedy", "bnb", "ablation", "quad"}));
+  std::string embed_algo = "kraevoy";
+  app.add_option("--embed-algo", embed_algo, "quad mode: embedding algorithm (bnb uses --time-limit)")
+      ->check(CLI::IsMember({"bnb", "greedy", "praun", "kraevoy", "schreiner"}))
+      ->default_val("kraevoy");
   app.add_option("--data", data, "folder of the shared test data")->default_val("../shared/data");
   app.add_option("--filter", filter, "run only cases whose name contains this text");
   app.add_option("--algos", algo_names, "greedy mode: algorithms to run")->default_str("greedy praun kraevoy schreiner");
@@ -207,6 +255,7 @@ int main(int argc, char** argv) {
     if (filter.empty() || c.name.find(filter) != std::string::npos) cases.push_back(std::move(c));
   if (mode == "greedy") run_greedy(cases, algo_names);
   else if (mode == "bnb") run_bnb(cases, bnb);
+  else if (mode == "quad") run_quad(cases, embed_algo, bnb.time_limit_s);
   else run_ablation(cases, bnb, plot);
   return 0;
 }

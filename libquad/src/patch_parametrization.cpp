@@ -1,12 +1,15 @@
 #include "quad/patch_parametrization.hpp"
 
+#include <unordered_map>
+
 
 #include <algorithm>
+#include <cstdint>
+#include <limits>
 #include <cmath>
 #include <stdexcept>
 
 namespace quad {
-
 
 PatchMesh make_patch_mesh(const embed::PathNetwork& network) {
   const auto& layout = network.layout_mesh();
@@ -82,65 +85,78 @@ PatchParametrization::PatchParametrization(const PatchMesh& patch_mesh, int layo
   if (map_.folded > 0)
     throw std::runtime_error("patch of layout face " + std::to_string(layout_face) + ": the map onto its polygon folds " +
                              std::to_string(map_.folded) + " triangles even with uniform weights");
-  build_grid();
+  std::unordered_map<std::uint64_t, int> triangle_of_directed_edge;
+  auto key = [](int a, int b) { return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b); };
+  for (size_t t = 0; t < map_.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      triangle_of_directed_edge[key(map_.triangles[t][k], map_.triangles[t][(k + 1) % 3])] = static_cast<int>(t);
+  neighbours_.resize(map_.triangles.size());
+  for (size_t t = 0; t < map_.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int a = map_.triangles[t][(k + 1) % 3], b = map_.triangles[t][(k + 2) % 3];
+      const auto it = triangle_of_directed_edge.find(key(b, a));
+      neighbours_[t][k] = it == triangle_of_directed_edge.end() ? -1 : it->second;
+    }
 }
 
-void PatchParametrization::build_grid() {
-  Eigen::Vector2d lo = map_.uv[0], hi = map_.uv[0];
-  for (const auto& p : map_.uv) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  grid_n_ = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(map_.triangles.size()))));
-  grid_min_ = lo;
-  grid_cell_ = ((hi - lo) / grid_n_).cwiseMax(Eigen::Vector2d::Constant(1e-300));
-  grid_.assign(static_cast<size_t>(grid_n_) * grid_n_, {});
-  auto cell = [&](double x, double lo_x, double size) {
-    return std::clamp(static_cast<int>((x - lo_x) / size), 0, grid_n_ - 1);
-  };
-  for (int t = 0; t < static_cast<int>(map_.triangles.size()); ++t) {
-    Eigen::Vector2d tlo = map_.uv[map_.triangles[t][0]], thi = tlo;
-    for (int v : map_.triangles[t]) {
-      tlo = tlo.cwiseMin(map_.uv[v]);
-      thi = thi.cwiseMax(map_.uv[v]);
-    }
-    for (int i = cell(tlo.x(), grid_min_.x(), grid_cell_.x()); i <= cell(thi.x(), grid_min_.x(), grid_cell_.x()); ++i)
-      for (int j = cell(tlo.y(), grid_min_.y(), grid_cell_.y()); j <= cell(thi.y(), grid_min_.y(), grid_cell_.y()); ++j)
-        grid_[static_cast<size_t>(i) * grid_n_ + j].push_back(t);
-  }
+Eigen::Vector3d PatchParametrization::barycentric(int triangle, const Eigen::Vector2d& uv) const {
+  const auto& tri = map_.triangles[triangle];
+  const Eigen::Vector2d &a = map_.uv[tri[0]], &b = map_.uv[tri[1]], &c = map_.uv[tri[2]];
+  const Eigen::Vector2d ab = b - a, ac = c - a, ap = uv - a;
+  const double det = ab.x() * ac.y() - ab.y() * ac.x();
+  const double beta = (ap.x() * ac.y() - ap.y() * ac.x()) / det;
+  const double gamma = (ab.x() * ap.y() - ab.y() * ap.x()) / det;
+  return {1 - beta - gamma, beta, gamma};
 }
 
-std::optional<SurfacePoint> PatchParametrization::lift(const Eigen::Vector2d& uv) const {
-  const int i = std::clamp(static_cast<int>((uv.x() - grid_min_.x()) / grid_cell_.x()), 0, grid_n_ - 1);
-  const int j = std::clamp(static_cast<int>((uv.y() - grid_min_.y()) / grid_cell_.y()), 0, grid_n_ - 1);
-  // The triangle whose smallest barycentric coordinate is largest: the one
-  // containing uv, or the nearest for points on edges up to round-off.
-  int best = -1;
-  double best_min = -std::numeric_limits<double>::infinity();
-  Eigen::Vector3d best_bary;
-  for (int t : grid_[static_cast<size_t>(i) * grid_n_ + j]) {
-    const Eigen::Vector2d &a = map_.uv[map_.triangles[t][0]], &b = map_.uv[map_.triangles[t][1]], &c = map_.uv[map_.triangles[t][2]];
-    const Eigen::Vector2d ab = b - a, ac = c - a, ap = uv - a;
-    const double det = ab.x() * ac.y() - ab.y() * ac.x();
-    const double beta = (ap.x() * ac.y() - ap.y() * ac.x()) / det;
-    const double gamma = (ab.x() * ap.y() - ab.y() * ap.x()) / det;
-    const Eigen::Vector3d bary(1 - beta - gamma, beta, gamma);
-    if (bary.minCoeff() > best_min) {
-      best_min = bary.minCoeff();
-      best = t;
-      best_bary = bary;
-    }
-  }
-  if (best < 0 || best_min < -1e-9) return std::nullopt;
-  best_bary = best_bary.cwiseMax(0.0);
-  best_bary /= best_bary.sum();
+SurfacePoint PatchParametrization::surface_point(int triangle, const Eigen::Vector3d& barycentric) const {
+  // Round-off can put a point on an edge slightly outside its triangle.
+  Eigen::Vector3d bary = barycentric.cwiseMax(0.0);
+  bary /= bary.sum();
   const embed::RefinableMesh& mesh = patch_mesh_->mesh;
   SurfacePoint p;
-  p.face = map_.triangle_faces[best];
-  p.barycentric = best_bary;
-  for (int k = 0; k < 3; ++k) p.position += best_bary[k] * mesh.position(map_.vertices[map_.triangles[best][k]]);
+  p.face = map_.triangle_faces[triangle];
+  p.barycentric = bary;
+  for (int k = 0; k < 3; ++k) p.position += bary[k] * mesh.position(map_.vertices[map_.triangles[triangle][k]]);
   p.normal = mesh.face_area_normal(p.face).normalized();
   return p;
+}
+
+constexpr double kInsideTolerance = 1e-9;
+
+std::optional<SurfacePoint> PatchParametrization::lift(const Eigen::Vector2d& uv, int* hint) const {
+  // Visibility walk: step across the edge whose barycentric coordinate is
+  // most negative. The domain is convex and the map injective, so the walk
+  // ends at the triangle holding uv, or at the boundary if uv is outside.
+  // A step limit guards against cycling on round-off; then a full scan.
+  int t = hint && *hint >= 0 && *hint < static_cast<int>(map_.triangles.size()) ? *hint : 0;
+  const int max_steps = 4 * static_cast<int>(map_.triangles.size()) + 16;
+  for (int step = 0; step < max_steps; ++step) {
+    const Eigen::Vector3d bary = barycentric(t, uv);
+    int k;
+    const double worst = bary.minCoeff(&k);
+    if (worst >= -kInsideTolerance) {
+      if (hint) *hint = t;
+      return surface_point(t, bary);
+    }
+    if (neighbours_[t][k] < 0) break;  // outside, or a walk along the boundary: the scan decides
+    t = neighbours_[t][k];
+  }
+  return lift_by_scan(uv);
+}
+
+std::optional<SurfacePoint> PatchParametrization::lift_by_scan(const Eigen::Vector2d& uv) const {
+  int best = -1;
+  double best_min = -std::numeric_limits<double>::infinity();
+  for (int t = 0; t < static_cast<int>(map_.triangles.size()); ++t) {
+    const double m = barycentric(t, uv).minCoeff();
+    if (m > best_min) {
+      best_min = m;
+      best = t;
+    }
+  }
+  if (best < 0 || best_min < -kInsideTolerance) return std::nullopt;
+  return surface_point(best, barycentric(best, uv));
 }
 
 }  // namespace quad

@@ -193,8 +193,9 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
     }
     constexpr int kSamples = 32;
     Eigen::Vector3d prev = Eigen::Vector3d::Zero();
+    int hint = 0;
     for (int i = 0; i <= kSamples; ++i) {
-      const auto p = maps[seg.face].lift(seg.uv0 + (seg.uv1 - seg.uv0) * (double(i) / kSamples));
+      const auto p = maps[seg.face].lift(seg.uv0 + (seg.uv1 - seg.uv0) * (double(i) / kSamples), &hint);
       if (!p) throw std::logic_error("spoke sample outside its patch");
       if (i > 0) seg.length += (p->position - prev).norm();
       prev = p->position;
@@ -283,12 +284,13 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
   for (size_t i = 0; i < segments.size(); ++i) {
     const Segment& seg = segments[i];
     const int n = counts[chord[i]];
+    int hint = 0;
     for (int k = 1; k < n; ++k) {
       const double s = double(k) / n;
       if (seg.layout_edge >= 0) {
         segment_points[i].push_back(add_point(path_point(network, seg.layout_edge, seg.t0 + s * (seg.t1 - seg.t0))));
       } else {
-        const auto p = maps[seg.face].lift(seg.uv0 + s * (seg.uv1 - seg.uv0));
+        const auto p = maps[seg.face].lift(seg.uv0 + s * (seg.uv1 - seg.uv0), &hint);
         if (!p) throw std::logic_error("spoke sample outside its patch");
         segment_points[i].push_back(add_point(*p));
       }
@@ -304,6 +306,7 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
       return segment_points[sd.segment][(sd.reversed ? n - k : k) - 1];
     };
     std::vector<int> grid(static_cast<size_t>(a + 1) * (b + 1));
+    int hint = 0;
     auto at = [&](int i, int j) -> int& { return grid[static_cast<size_t>(j) * (a + 1) + i]; };
     for (int j = 0; j <= b; ++j) {
       for (int i = 0; i <= a; ++i) {
@@ -320,7 +323,7 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
           const double u = double(i) / a, v = double(j) / b;
           const Eigen::Vector2d uv = (1 - u) * (1 - v) * s.domain[0] + u * (1 - v) * s.domain[1] +
                                      u * v * s.domain[2] + (1 - u) * v * s.domain[3];
-          const auto p = maps[s.face].lift(uv);
+          const auto p = maps[s.face].lift(uv, &hint);
           if (!p) throw std::logic_error("grid sample outside its patch");
           at(i, j) = add_point(*p);
         }

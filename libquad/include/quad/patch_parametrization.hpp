@@ -60,19 +60,23 @@ public:
   const embed::DiskMap& map() const { return map_; }
 
   /// The surface point whose image is `uv`; nullopt outside the polygon
-  /// (beyond a tolerance of 1e-9 in barycentric coordinates).
-  std::optional<SurfacePoint> lift(const Eigen::Vector2d& uv) const;
+  /// (beyond a round-off tolerance). Found by walking across the domain
+  /// triangles from triangle `*hint` (0 if null), which is then set to the
+  /// triangle found: queries close to the previous one take a few steps.
+  std::optional<SurfacePoint> lift(const Eigen::Vector2d& uv, int* hint = nullptr) const;
 
 private:
   const PatchMesh* patch_mesh_;
   int layout_face_;
   std::vector<Eigen::Vector2d> corners_;
   embed::DiskMap map_;
-  // Point location: uniform grid over the domain's bounding box.
-  Eigen::Vector2d grid_min_, grid_cell_;
-  int grid_n_ = 0;
-  std::vector<std::vector<int>> grid_;
-  void build_grid();
+  // Per triangle, the triangle across the edge opposite each corner (-1 on
+  // the boundary), for walking. A walk is not disturbed by the long slivers
+  // of strongly compressed maps, which ruin grids and bounding-box trees.
+  std::vector<std::array<int, 3>> neighbours_;
+  std::optional<SurfacePoint> lift_by_scan(const Eigen::Vector2d& uv) const;
+  SurfacePoint surface_point(int triangle, const Eigen::Vector3d& barycentric) const;
+  Eigen::Vector3d barycentric(int triangle, const Eigen::Vector2d& uv) const;
 };
 
 }  // namespace quad
