@@ -193,3 +193,24 @@ TEST_CASE("embed: an unusable --out is a usage error, found before any work", "[
   REQUIRE(r.output.find("--out") != std::string::npos);
   REQUIRE(run(kExample + "fish_layout.obj " + kExample + "fish.obj --out ''", dir).exit_code == 1);
 }
+
+TEST_CASE("embed --smooth: smoothed paths in the outputs, lengths before and after in the report", "[apps]") {
+  TempDir dir;
+  const std::string out = dir.file("out");
+  const auto r =
+      run(kExample + "fish_layout.obj " + kExample + "fish.obj --algo kraevoy --smooth --smooth-rounds 2 --out " + out,
+          dir);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto report = read_report(out);
+  const auto& s = report["smoothing"];
+  REQUIRE(s["rounds"] == 2);
+  REQUIRE(s["length_after_round"].size() == 2);
+  REQUIRE(s["length_before"].get<double>() == Approx(report["cost"].get<double>()).epsilon(1e-9));
+  // Per-edge lengths are the smoothed paths'.
+  double sum = 0;
+  for (const auto& e : report["edges"]) sum += e["length"].get<double>();
+  REQUIRE(sum == Approx(s["length_after"].get<double>()).epsilon(1e-9));
+  REQUIRE(s["retraced"].get<int>() + s["kept"].get<int>() == 2 * static_cast<int>(report["edges"].size()));
+  REQUIRE(report["refined_target"]["vertices"].get<int>() > report["inputs"]["target_topology"]["vertices"].get<int>());
+}
