@@ -34,6 +34,7 @@ add_library(embed_io
   src/io/embedding_export.cpp
   src/io/bounds_plot.cpp
   src/io/polygon_export.cpp
+  src/io/textured_export.cpp
 )
 add_library(embed::io ALIAS embed_io)
 target_include_directories(embed_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

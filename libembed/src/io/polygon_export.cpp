@@ -4,40 +4,37 @@
 // touched: std::invalid_argument names the function, the file and the
 // offending element; failures to write throw std::runtime_error naming the
 // path. The small VTK helpers of export.cpp live in its anonymous namespace,
-// so the few needed here have their own (equivalent) versions.
+// so the few needed here have their own (equivalent) versions; those shared
+// with the textured renderer (textured_export.cpp) are in render_util.hpp.
 #include "embed/io/polygon_export.hpp"
 
 #include "embed/io/export.hpp"  // label_color
+#include "render_util.hpp"
 
 #include <vtkActor.h>
-#include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCommand.h>
 #include <vtkDoubleArray.h>
 #include <vtkExecutive.h>
+#include <vtkImageData.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
-#include <vtkPNGWriter.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
-#include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
-#include <vtkWindowToImageFilter.h>
 #include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <locale>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -46,18 +43,15 @@ namespace embed::io {
 
 namespace {
 
+using render_util::ErrorMessages;
+using render_util::format_point;
+using render_util::is_unit_color;
+
 // ---------------------------------------------------------------------------
 // Validation
 
 std::string where(const char* function, const std::string& path) {
   return std::string(function) + "('" + path + "'): ";
-}
-
-std::string format_point(const Eigen::Vector3d& p) {
-  std::ostringstream s;
-  s.imbue(std::locale::classic());
-  s << '(' << p.x() << ", " << p.y() << ", " << p.z() << ')';
-  return s.str();
 }
 
 /// Checks a surface; `prefix` is "write_vtp('path'): " or, for a render
@@ -110,28 +104,10 @@ void check_polygon_surface(const std::string& prefix, const PolygonSurface& s) {
   }
 }
 
-bool is_unit_color(const std::array<float, 3>& c) {
-  return std::all_of(c.begin(), c.end(),
-                     [](float x) { return std::isfinite(x) && x >= 0.0f && x <= 1.0f; });
-}
-
 void check_render_input(const std::string& path, const std::vector<RenderLayer>& layers,
                         const RenderOptions& options) {
   const std::string prefix = where("render_png", path);
-  constexpr int max_size = 16384;
-  if (options.width < 1 || options.height < 1 || options.width > max_size ||
-      options.height > max_size) {
-    throw std::invalid_argument(prefix + "image size " + std::to_string(options.width) + " x " +
-                                std::to_string(options.height) + " (need 1 to " +
-                                std::to_string(max_size) + " pixels each way)");
-  }
-  if (!options.view_direction.allFinite() || !(options.view_direction.norm() > 0.0)) {
-    throw std::invalid_argument(prefix + "view direction " + format_point(options.view_direction) +
-                                " is not a finite non-zero vector");
-  }
-  if (!is_unit_color(options.background)) {
-    throw std::invalid_argument(prefix + "background colour components must be in [0, 1]");
-  }
+  render_util::check_render_options(prefix, options);
   for (std::size_t l = 0; l < layers.size(); ++l) {
     const RenderLayer& layer = layers[l];
     const std::string layer_prefix = prefix + "layer " + std::to_string(l) + ": ";
@@ -152,48 +128,7 @@ void check_render_input(const std::string& path, const std::vector<RenderLayer>&
 }
 
 // ---------------------------------------------------------------------------
-// X display (defined at the end of the file, after <X11/Xlib.h>)
-
-/// An Xlib connection to $DISPLAY (a Display*), or null when none can be opened.
-void* open_x_display();
-void close_x_display(void* display);
-
-/// Owns a connection from open_x_display().
-class XConnection {
-public:
-  XConnection() : display_(open_x_display()) {}
-  ~XConnection() { close_x_display(display_); }
-  XConnection(const XConnection&) = delete;
-  XConnection& operator=(const XConnection&) = delete;
-  void* get() const { return display_; }
-
-private:
-  void* display_;
-};
-
-// ---------------------------------------------------------------------------
 // VTK
-
-/// Collects the text of VTK ErrorEvents so it ends up in our exception rather
-/// than only on stderr. VTK formats them as
-/// "ERROR: In file, line N\nClass (0x...): text\n\n"; only "text" is kept.
-class ErrorMessages : public vtkCommand {
-public:
-  static ErrorMessages* New() { return new ErrorMessages; }
-  void Execute(vtkObject*, unsigned long, void* call_data) override {
-    if (call_data == nullptr) return;
-    std::istringstream lines(static_cast<const char*>(call_data));
-    std::string line;
-    while (std::getline(lines, line)) {
-      if (line.empty() || line.rfind("ERROR: In ", 0) == 0) continue;
-      const auto colon = line.find("): ");
-      if (colon != std::string::npos) line.erase(0, colon + 3);
-      if (!text.empty()) text += "; ";
-      text += line;
-    }
-  }
-  std::string text;
-};
 
 /// Points (as doubles) and polygon cells; no cell data.
 vtkSmartPointer<vtkPolyData> make_polygon_polydata(const PolygonSurface& s) {
@@ -339,7 +274,7 @@ void render_png(const std::string& path, const std::vector<RenderLayer>& layers,
   // then opens none itself; the connection also stays open until the window
   // is gone, so the server cannot reset under VTK's feet. Declared first so
   // that it is closed last.
-  const XConnection x_display;
+  const render_util::XConnection x_display;
   if (x_display.get() == nullptr) {
     throw std::runtime_error("render_png: cannot render '" + path +
                              "': no X display (set DISPLAY or run under xvfb-run -a)");
@@ -356,81 +291,18 @@ void render_png(const std::string& path, const std::vector<RenderLayer>& layers,
     renderer->SetUseDepthPeeling(1);
     renderer->SetMaximumNumberOfPeels(8);
   }
+  // The camera looks along view_direction at the bounds of all layers.
+  render_util::aim_camera(renderer, options.view_direction);
 
-  // The camera looks along view_direction; ResetCamera keeps that direction
-  // and moves the camera back until the bounds of all layers are in view.
-  const Eigen::Vector3d d = options.view_direction.normalized();
-  const Eigen::Vector3d up = std::abs(d.y()) < 0.95 ? Eigen::Vector3d(0.0, 1.0, 0.0)
-                                                    : Eigen::Vector3d(0.0, 0.0, 1.0);
-  vtkCamera* camera = renderer->GetActiveCamera();
-  camera->SetFocalPoint(0.0, 0.0, 0.0);
-  camera->SetPosition(-d.x(), -d.y(), -d.z());
-  camera->SetViewUp(up.x(), up.y(), up.z());
-  camera->OrthogonalizeViewUp();
-  renderer->ResetCamera();
-  // ResetCamera fits the bounding sphere, which a shape fills only partly.
-  camera->Zoom(1.4);
+  render_util::OffscreenWindow window("render_png: cannot render '" + path + "'", x_display.get(),
+                                      options.width, options.height, translucent);
+  window.get()->AddRenderer(renderer);
+  const vtkSmartPointer<vtkImageData> pixels = window.render_rgb();
 
-  // Not vtkNew: without a rendering backend the factory returns null.
-  auto window = vtkSmartPointer<vtkRenderWindow>::Take(vtkRenderWindow::New());
-  if (!window) {
-    throw std::runtime_error("render_png: cannot render '" + path +
-                             "': VTK has no rendering backend (RenderingOpenGL2 not initialised)");
-  }
-  vtkNew<ErrorMessages> render_errors;
-  window->AddObserver(vtkCommand::ErrorEvent, render_errors);
-  window->SetDisplayId(x_display.get());
-  window->SetOffScreenRendering(1);
-  window->SetMultiSamples(0);
-  window->SetAlphaBitPlanes(translucent ? 1 : 0);
-  window->SetSize(options.width, options.height);
-  window->AddRenderer(renderer);
-  if (!window->SupportsOpenGL()) {
-    std::string message = "render_png: cannot render '" + path + "': no usable OpenGL context";
-    if (!render_errors->text.empty()) message += ": " + render_errors->text;
-    throw std::runtime_error(message);
-  }
-  window->Render();
-  if (!render_errors->text.empty()) {
-    throw std::runtime_error("render_png: cannot render '" + path + "': " + render_errors->text);
-  }
-
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(window);
-  grab->SetInputBufferTypeToRGB();
-  grab->ReadFrontBufferOff();
-  grab->Update();
-
-  // Encoded in memory and written here: VTK's own file output leaks libpng
-  // state when the file cannot be opened, and this way a failed write leaves
-  // no partial file of ours behind.
-  vtkNew<vtkPNGWriter> writer;
-  vtkNew<ErrorMessages> errors;
-  writer->AddObserver(vtkCommand::ErrorEvent, errors);
-  vtkNew<ErrorMessages> pipeline_errors;  // generic repeats of the above
-  writer->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, pipeline_errors);
-  writer->WriteToMemoryOn();
-  writer->SetInputConnection(grab->GetOutputPort());
-  writer->Write();
-  vtkUnsignedCharArray* png = writer->GetResult();
-  if (writer->GetErrorCode() != 0 || !errors->text.empty() || png == nullptr ||
-      png->GetNumberOfValues() == 0) {
-    std::string message = "render_png: cannot encode the image for '" + path + "'";
-    if (!errors->text.empty()) message += ": " + errors->text;
-    throw std::runtime_error(message);
-  }
-
-  std::error_code ec;
-  const bool existed = std::filesystem::exists(path, ec);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error("render_png: cannot open '" + path + "' for writing");
-  out.write(reinterpret_cast<const char*>(png->GetPointer(0)),
-            static_cast<std::streamsize>(png->GetNumberOfValues()));
-  out.close();
-  if (!out) {
-    if (!existed) std::filesystem::remove(path, ec);  // no half-written image
-    throw std::runtime_error("render_png: error while writing '" + path + "'");
-  }
+  const vtkSmartPointer<vtkUnsignedCharArray> png =
+      render_util::png_bytes("render_png: cannot encode the image for '" + path + "'", pixels);
+  render_util::write_bytes("render_png", path, png->GetPointer(0),
+                           static_cast<std::size_t>(png->GetNumberOfValues()));
 }
 
 }  // namespace embed::io
@@ -445,7 +317,7 @@ void render_png(const std::string& path, const std::vector<RenderLayer>& layers,
 
 namespace embed::io {
 
-namespace {
+namespace render_util {
 
 void* open_x_display() {
   const char* name = std::getenv("DISPLAY");
@@ -466,11 +338,11 @@ void close_x_display(void* display) {
   if (display != nullptr) XCloseDisplay(static_cast<Display*>(display));
 }
 
-}  // namespace
+}  // namespace render_util
 
 bool display_available() {
-  void* display = open_x_display();
-  close_x_display(display);
+  void* display = render_util::open_x_display();
+  render_util::close_x_display(display);
   return display != nullptr;
 }
 
