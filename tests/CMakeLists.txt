@@ -43,3 +43,4 @@ endif()
 
 add_subdirectory(apps)
 add_subdirectory(quad)
+add_subdirectory(map)

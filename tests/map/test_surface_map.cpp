@@ -1,0 +1,192 @@
+// libmap: the inter-surface map checked against geometry the test knows:
+// the identity, an affine stretch, areas, landmarks and round trips.
+#include "embed/errors.hpp"
+#include "embed/greedy.hpp"
+#include "embed/layout.hpp"
+#include "embed/shapes.hpp"
+#include "embed/smoothing.hpp"
+#include "map/surface_map.hpp"
+#include "test_util.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace embed;
+using namespace embed::testing;
+
+namespace {
+
+struct Model {
+  RefinableMesh mesh;
+  std::unique_ptr<Embedding> embedding;
+  PathNetwork network;
+};
+
+Model embed_model(const PolygonSoup& soup, const LayoutMesh& layout, const std::vector<int>& landmarks,
+                  bool smooth = true) {
+  Model m;
+  m.mesh = RefinableMesh(soup);
+  m.embedding = std::make_unique<Embedding>(layout, m.mesh, landmarks);
+  REQUIRE(embed_greedy(*m.embedding, {GreedyAlgorithm::Praun}).complete);
+  m.network = make_path_network(*m.embedding);
+  if (smooth) smooth_paths(m.network);
+  return m;
+}
+
+double total_area(const RefinableMesh& mesh) {
+  double a = 0;
+  for (int f = 0; f < mesh.num_faces(); ++f) a += 0.5 * mesh.face_area_normal(f).norm();
+  return a;
+}
+
+/// Sum of the areas of the image triangles: with no flips, equal to the
+/// target's area exactly when the images cover it once.
+double image_area(const RefinableMesh& source, const map::VertexMap& m, const RefinableMesh& target) {
+  double a = 0;
+  for (int f = 0; f < source.num_faces(); ++f) {
+    const auto v = source.face_vertices(f);
+    const Eigen::Vector3d p0 = map::position(target, m.image[v[0]]), p1 = map::position(target, m.image[v[1]]),
+                          p2 = map::position(target, m.image[v[2]]);
+    a += 0.5 * (p1 - p0).cross(p2 - p0).norm();
+  }
+  return a;
+}
+
+/// A point of A through A -> B and back: the B face's vertices' images on A,
+/// interpolated with the barycentric coordinates.
+Eigen::Vector3d round_trip(const map::CrossParameterization& m, const RefinableMesh& a, const RefinableMesh& b, int v) {
+  const map::SurfacePoint& p = m.a_to_b.image[v];
+  const auto fv = b.face_vertices(p.face);
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) x += p.barycentric[k] * map::position(a, m.b_to_a.image[fv[k]]);
+  return x;
+}
+
+}  // namespace
+
+TEST_CASE("cross_parameterize: a mesh onto itself is the identity", "[map]") {
+  const PolygonSoup sphere = shapes::icosphere(8);
+  const PolygonSoup cube = shapes::cube_layout();
+  const LayoutMesh layout = make_layout_mesh(cube);
+  const auto landmarks = nearest_vertices(sphere, cube);
+  const Model a = embed_model(sphere, layout, landmarks), b = embed_model(sphere, layout, landmarks);
+  const auto m = map::cross_parameterize(a.network, a.mesh, b.network, b.mesh);
+  for (int v = 0; v < a.mesh.num_vertices(); ++v) {
+    REQUIRE((map::position(b.mesh, m.a_to_b.image[v]) - a.mesh.position(v)).norm() < 1e-9);
+    REQUIRE((map::position(a.mesh, m.b_to_a.image[v]) - b.mesh.position(v)).norm() < 1e-9);
+  }
+  REQUIRE(m.distortion_a_to_b.flipped_count == 0);
+  REQUIRE(m.distortion_a_to_b.max_conformal_ratio == Approx(1).margin(1e-6));
+  REQUIRE(m.distortion_a_to_b.max_area_ratio == Approx(1).margin(1e-6));
+}
+
+TEST_CASE("cross_parameterize: a sphere onto its affine stretch", "[map]") {
+  const PolygonSoup sphere = shapes::icosphere(10);
+  PolygonSoup stretched = sphere;
+  const Eigen::Vector3d scale(1.4, 1.0, 0.7);
+  for (auto& p : stretched.points) p = p.cwiseProduct(scale);
+  const PolygonSoup cube = shapes::cube_layout();
+  const LayoutMesh layout = make_layout_mesh(cube);
+  const auto landmarks = nearest_vertices(sphere, cube);  // the same vertices on both
+  const Model a = embed_model(sphere, layout, landmarks), b = embed_model(stretched, layout, landmarks);
+  const auto m = map::cross_parameterize(a.network, a.mesh, b.network, b.mesh);
+
+  SECTION("bijective") {
+    REQUIRE(m.distortion_a_to_b.flipped_count == 0);
+    REQUIRE(m.distortion_b_to_a.flipped_count == 0);
+    // The images tile the other surface once (up to the chords' shortfall).
+    REQUIRE(image_area(a.mesh, m.a_to_b, b.mesh) == Approx(total_area(b.mesh)).epsilon(0.01));
+    REQUIRE(image_area(b.mesh, m.b_to_a, a.mesh) == Approx(total_area(a.mesh)).epsilon(0.01));
+  }
+  SECTION("landmarks go to landmarks") {
+    for (size_t i = 0; i < landmarks.size(); ++i)
+      REQUIRE((map::position(b.mesh, m.a_to_b.image[landmarks[i]]) - b.mesh.position(landmarks[i])).norm() < 1e-12);
+  }
+  SECTION("close to the affine map") {
+    // Shortest and smoothed paths are not affine-invariant, so the patches
+    // differ a little; the map stays close to x -> scale * x.
+    double worst = 0, sum = 0;
+    for (int v = 0; v < a.mesh.num_vertices(); ++v) {
+      const double d = (map::position(b.mesh, m.a_to_b.image[v]) - a.mesh.position(v).cwiseProduct(scale)).norm();
+      worst = std::max(worst, d);
+      sum += d;
+    }
+    const double diagonal = 2 * scale.norm();
+    INFO("max " << worst / diagonal << " mean " << sum / a.mesh.num_vertices() / diagonal);
+    // Measured: max 4.7%, mean 2.3% of the diagonal (mean-value weights are
+    // not affine-invariant either).
+    REQUIRE(worst < 0.06 * diagonal);
+    REQUIRE(sum / a.mesh.num_vertices() < 0.03 * diagonal);
+  }
+  SECTION("A -> B -> A comes back") {
+    double worst = 0;
+    for (int v = 0; v < a.mesh.num_vertices(); ++v)
+      worst = std::max(worst, (round_trip(m, a.mesh, b.mesh, v) - a.mesh.position(v)).norm());
+    // Within the size of a triangle of the finer mesh (edge length ~0.1).
+    REQUIRE(worst < 0.05);
+  }
+}
+
+TEST_CASE("check_compatible: different layouts and incomplete embeddings are refused", "[map]") {
+  const PolygonSoup sphere = shapes::icosphere(8);
+  const LayoutMesh cube = make_layout_mesh(shapes::cube_layout());
+  const LayoutMesh tet = make_layout_mesh(shapes::tetrahedron_layout());
+  const Model a = embed_model(sphere, cube, nearest_vertices(sphere, shapes::cube_layout()));
+  const Model b = embed_model(sphere, tet, nearest_vertices(sphere, shapes::tetrahedron_layout()));
+  auto problems = map::check_compatible(a.network, b.network);
+  REQUIRE(!problems.empty());
+  REQUIRE(problems.front().find("layouts differ") != std::string::npos);
+  REQUIRE_THROWS_AS(map::cross_parameterize(a.network, a.mesh, b.network, b.mesh), InputError);
+
+  PathNetwork incomplete = a.network;
+  incomplete.paths[3].clear();
+  problems = map::check_compatible(a.network, incomplete);
+  REQUIRE(problems == std::vector<std::string>{"the embedding on B is incomplete"});
+}
+
+TEST_CASE("check_compatible: the same paths on a mirrored mesh have the wrong cyclic order", "[map]") {
+  const PolygonSoup sphere = shapes::icosphere(8);
+  const PolygonSoup cube = shapes::cube_layout();
+  const LayoutMesh layout = make_layout_mesh(cube);
+  const Model a = embed_model(sphere, layout, nearest_vertices(sphere, cube), false);
+  // The refined mesh with every face reversed: the same vertices and edges,
+  // so the paths are still chains of edges, but every rotation is reversed.
+  PolygonSoup mirrored;
+  for (int v = 0; v < a.network.mesh.num_vertices(); ++v) mirrored.points.push_back(a.network.mesh.position(v));
+  for (int f = 0; f < a.network.mesh.num_faces(); ++f) {
+    const auto fv = a.network.mesh.face_vertices(f);
+    mirrored.faces.push_back({fv[0], fv[2], fv[1]});
+  }
+  PathNetwork b = a.network;
+  b.mesh = RefinableMesh(mirrored);
+  const auto problems = map::check_compatible(a.network, b);
+  REQUIRE(problems.size() == 8);  // every cube corner
+  for (const auto& p : problems) REQUIRE(p.find("on B") != std::string::npos);
+  REQUIRE(problems.front().find("cyclic order") != std::string::npos);
+}
+
+TEST_CASE("map file: round trip and refusals", "[map]") {
+  const PolygonSoup sphere = shapes::icosphere(6);
+  const PolygonSoup cube = shapes::cube_layout();
+  const LayoutMesh layout = make_layout_mesh(cube);
+  const auto landmarks = nearest_vertices(sphere, cube);
+  const Model a = embed_model(sphere, layout, landmarks), b = embed_model(sphere, layout, landmarks);
+  const auto m = map::cross_parameterize(a.network, a.mesh, b.network, b.mesh);
+  TempDir dir;
+  const std::string path = dir.file("map.txt");
+  map::write_map(path, m, a.mesh.num_faces(), b.mesh.num_faces());
+  const auto back = map::read_map(path);
+  REQUIRE(back.a_to_b.image.size() == m.a_to_b.image.size());
+  for (size_t i = 0; i < m.a_to_b.image.size(); ++i) {
+    REQUIRE(back.a_to_b.image[i].face == m.a_to_b.image[i].face);
+    REQUIRE(back.a_to_b.image[i].barycentric == m.a_to_b.image[i].barycentric);
+  }
+  REQUIRE(back.b_to_a.image.size() == m.b_to_a.image.size());
+
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  write_text(dir.file("truncated.txt"), text.substr(0, text.size() / 2));
+  REQUIRE_THROWS_WITH(map::read_map(dir.file("truncated.txt")), Catch::Contains("truncated"));
+  write_text(dir.file("bad.txt"), "crossparam-map 1\na 1 1\nb 1 1\na_to_b\n5 1 0 0\nb_to_a\n0 1 0 0\n");
+  REQUIRE_THROWS_WITH(map::read_map(dir.file("bad.txt")), Catch::Contains("line 5") && Catch::Contains("out of range"));
+  REQUIRE_THROWS_AS(map::read_map(dir.file("missing.txt")), InputError);
+}
