@@ -15,12 +15,12 @@ namespace quad {
 namespace {
 
 /// A piece of a quad-layout edge, with one subdivision count per chord.
-/// Layout-edge segments run along the path of halfedge 0 between arc
-/// fractions t0 and t1; spokes run from a face centre (uv0) to an edge
-/// midpoint (uv1) inside that face's domain.
+/// Side segments run along the path of a side chain between arc fractions
+/// t0 and t1; spokes run from a face centre (uv0) to a side midpoint (uv1)
+/// inside that face's domain.
 struct Segment {
   int from_node = -1, to_node = -1;
-  int layout_edge = -1;
+  int chain = -1;
   double t0 = 0, t1 = 1;
   int face = -1;
   Eigen::Vector2d uv0 = Eigen::Vector2d::Zero(), uv1 = Eigen::Vector2d::Zero();
@@ -44,11 +44,19 @@ int find_root(std::vector<int>& parent, int x) {
   return x;
 }
 
-/// Point at arc fraction t along the path of layout edge l_e (halfedge 0's direction).
-SurfacePoint path_point(const embed::PathNetwork& network, int l_e, double t) {
-  const embed::RefinableMesh& mesh = network.mesh;
-  const auto& path = network.paths[l_e];
-  const double target = t * network.path_length(l_e);
+/// A side of the layout's faces: the layout edges between two corners,
+/// through vertices of valence 2 (which are not corners: a face whose sides
+/// are subdivided, as in the Bunny layout, is still a quad).
+struct Chain {
+  std::vector<OpenMesh::HalfedgeHandle> halfedges;  ///< in order, from corner to corner
+  std::vector<int> path;                            ///< mesh vertices along all of them
+  double length = 0;
+};
+
+/// Point at arc fraction t along a chain's path.
+SurfacePoint chain_point(const embed::RefinableMesh& mesh, const Chain& chain, double t) {
+  const auto& path = chain.path;
+  const double target = t * chain.length;
   double walked = 0;
   for (size_t i = 0; i + 1 < path.size(); ++i) {
     const Eigen::Vector3d a = mesh.position(path[i]), b = mesh.position(path[i + 1]);
@@ -68,7 +76,7 @@ SurfacePoint path_point(const embed::PathNetwork& network, int l_e, double t) {
     }
     walked += len;
   }
-  throw std::logic_error("path_point: empty path");
+  throw std::logic_error("chain_point: empty path");
 }
 
 double mean_original_edge_length(const embed::RefinableMesh& mesh) {
@@ -90,16 +98,93 @@ double mean_original_edge_length(const embed::RefinableMesh& mesh) {
 QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshOptions& options) {
   const auto& layout = network.layout_mesh();
   const int num_v = static_cast<int>(layout.n_vertices());
-  const int num_e = static_cast<int>(layout.n_edges());
   const int num_f = static_cast<int>(layout.n_faces());
+  const embed::RefinableMesh& mesh = network.mesh;
   QuadMeshResult result;
   const PatchMesh patch_mesh = make_patch_mesh(network);
   result.dividing_edges_split = patch_mesh.dividing_edges_split;
 
+  // Corners: every vertex but interior ones of valence 2. Chains: the sides
+  // between corners, numbered in the order of their first edge, so that a
+  // layout without valence-2 vertices has chain e = edge e.
+  auto is_corner = [&](OpenMesh::VertexHandle v) { return layout.is_boundary(v) || layout.valence(v) != 2; };
+  std::vector<Chain> chains;
+  std::vector<int> chain_of_halfedge(layout.n_halfedges(), -1);
+  std::vector<char> chain_forward(layout.n_halfedges(), 0);  // halfedge runs along its chain's direction
+  for (auto l_h : layout.halfedges()) {
+    if (chain_of_halfedge[l_h.idx()] != -1 || !is_corner(layout.from_vertex_handle(l_h))) continue;
+    Chain c;
+    auto h = OpenMesh::HalfedgeHandle(l_h);
+    while (true) {
+      c.halfedges.push_back(h);
+      const auto v = layout.to_vertex_handle(h);
+      if (is_corner(v)) break;
+      // Valence 2: continue along the other edge.
+      OpenMesh::HalfedgeHandle next;
+      for (auto g : layout.voh_range(v))
+        if (g != layout.opposite_halfedge_handle(h)) next = g;
+      h = next;
+      if (h == l_h) throw embed::InputError("layout has a loop of valence-2 vertices without a corner");
+    }
+    const int id = static_cast<int>(chains.size());
+    for (auto g : c.halfedges) {
+      chain_of_halfedge[g.idx()] = id;
+      chain_forward[g.idx()] = 1;
+      chain_of_halfedge[layout.opposite_halfedge_handle(g).idx()] = id;
+    }
+    for (auto g : c.halfedges) {
+      const auto part = network.oriented_path(g);
+      c.path.insert(c.path.end(), c.path.empty() ? part.begin() : part.begin() + 1, part.end());
+    }
+    for (size_t k = 0; k + 1 < c.path.size(); ++k)
+      c.length += (mesh.position(c.path[k + 1]) - mesh.position(c.path[k])).norm();
+    chains.push_back(std::move(c));
+  }
+  const int num_c = static_cast<int>(chains.size());
+
+  // Per face: its sides (chain, forward?) from its first corner on, and the
+  // domain position of every halfedge's start: real corners on the regular
+  // polygon, valence-2 vertices on the side by arc length.
+  struct FaceSides {
+    std::vector<int> chain;
+    std::vector<char> forward;
+    std::vector<int> corner_vertex;
+  };
+  std::vector<FaceSides> face_sides(num_f);
   std::vector<PatchParametrization> maps;
   maps.reserve(num_f);
   for (auto l_f : layout.faces()) {
-    maps.emplace_back(patch_mesh, l_f.idx(), regular_polygon(static_cast<int>(layout.valence(l_f))));
+    std::vector<OpenMesh::HalfedgeHandle> hs;
+    for (auto h : layout.fh_range(l_f)) hs.push_back(h);
+    const int n = static_cast<int>(hs.size());
+    int first = 0;
+    while (first < n && !is_corner(layout.from_vertex_handle(hs[first]))) ++first;
+    FaceSides& fs = face_sides[l_f.idx()];
+    for (int k = 0; k < n; ++k) {
+      const auto h = hs[(first + k) % n];
+      if (!is_corner(layout.from_vertex_handle(h))) continue;
+      fs.chain.push_back(chain_of_halfedge[h.idx()]);
+      fs.forward.push_back(chain_forward[h.idx()]);
+      fs.corner_vertex.push_back(layout.from_vertex_handle(h).idx());
+    }
+    const int m = static_cast<int>(fs.chain.size());
+    if (m < 3)
+      throw embed::InputError("layout face " + std::to_string(l_f.idx()) + " has " + std::to_string(m) +
+                              " corners (vertices of valence other than 2); at least 3 are needed");
+    const auto polygon = regular_polygon(m);
+    std::vector<Eigen::Vector2d> corners(n);
+    for (int side = 0, k = 0; side < m; ++side) {
+      const Chain& c = chains[fs.chain[side]];
+      const Eigen::Vector2d &c0 = polygon[side], &c1 = polygon[(side + 1) % m];
+      double walked = 0;
+      for (size_t j = 0; j < c.halfedges.size(); ++j, ++k) {
+        corners[(first + k) % n] = c0 + (walked / c.length) * (c1 - c0);
+        // The halfedges of this side in face order, and their lengths.
+        const auto h = hs[(first + k) % n];
+        walked += network.path_length(layout.edge_handle(h).idx());
+      }
+    }
+    maps.emplace_back(patch_mesh, l_f.idx(), corners);
     if (maps.back().map().weights == embed::DiskMapWeights::Uniform) {
       ++result.uniform_weight_patches;
       result.notices.push_back("patch of layout face " + std::to_string(l_f.idx()) +
@@ -108,18 +193,17 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
   }
 
   // The quad layout: sub-patches, their sides and the segments they share.
-  const bool split = std::any_of(layout.faces_begin(), layout.faces_end(),
-                                 [&](auto f) { return layout.valence(f) != 4; });
+  const bool split = std::any_of(face_sides.begin(), face_sides.end(), [](const FaceSides& fs) { return fs.chain.size() != 4; });
   QuadLayout& quad_layout = result.layout;
   quad_layout.split = split;
-  quad_layout.num_nodes = split ? num_v + num_e + num_f : num_v;
+  quad_layout.num_nodes = split ? num_v + num_c + num_f : num_v;
   std::vector<Segment> segments;
   std::vector<SubPatch> sub_patches;
-  auto edge_segment = [](int from, int to, int l_e, double t0, double t1) {
+  auto chain_segment = [](int from, int to, int chain, double t0, double t1) {
     Segment s;
     s.from_node = from;
     s.to_node = to;
-    s.layout_edge = l_e;
+    s.chain = chain;
     s.t0 = t0;
     s.t1 = t1;
     return s;
@@ -133,50 +217,47 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
     s.uv1 = uv_midpoint;
     return s;
   };
-  auto edge_of = [&](OpenMesh::HalfedgeHandle h) { return layout.edge_handle(h).idx(); };
-  auto is_first = [](OpenMesh::HalfedgeHandle h) { return h.idx() % 2 == 0; };
-  for (auto l_e : layout.edges()) {
-    const auto h = layout.halfedge_handle(l_e, 0);
-    const int a = layout.from_vertex_handle(h).idx(), b = layout.to_vertex_handle(h).idx();
+  for (int c = 0; c < num_c; ++c) {
+    const int a = layout.from_vertex_handle(chains[c].halfedges.front()).idx();
+    const int b = layout.to_vertex_handle(chains[c].halfedges.back()).idx();
     if (!split) {
-      segments.push_back(edge_segment(a, b, l_e.idx(), 0.0, 1.0));
+      segments.push_back(chain_segment(a, b, c, 0.0, 1.0));
     } else {
-      segments.push_back(edge_segment(a, num_v + l_e.idx(), l_e.idx(), 0.0, 0.5));  // 2e
-      segments.push_back(edge_segment(num_v + l_e.idx(), b, l_e.idx(), 0.5, 1.0));  // 2e + 1
+      segments.push_back(chain_segment(a, num_v + c, c, 0.0, 0.5));  // 2c
+      segments.push_back(chain_segment(num_v + c, b, c, 0.5, 1.0));  // 2c + 1
     }
   }
-  for (auto l_f : layout.faces()) {
-    std::vector<OpenMesh::HalfedgeHandle> hs;
-    for (auto h : layout.fh_range(l_f)) hs.push_back(h);
-    const int n = static_cast<int>(hs.size());
-    const auto& c = maps[l_f.idx()].corners();
+  for (int f = 0; f < num_f; ++f) {
+    const FaceSides& fs = face_sides[f];
+    const int m = static_cast<int>(fs.chain.size());
+    const auto polygon = regular_polygon(m);
     if (!split) {
       SubPatch s;
       for (int k = 0; k < 4; ++k) {
-        s.nodes[k] = layout.from_vertex_handle(hs[k]).idx();
-        s.sides[k] = {edge_of(hs[k]), !is_first(hs[k])};
-        s.domain[k] = c[k];
+        s.nodes[k] = fs.corner_vertex[k];
+        s.sides[k] = {fs.chain[k], !fs.forward[k]};
+        s.domain[k] = polygon[k];
       }
-      s.face = l_f.idx();
+      s.face = f;
       sub_patches.push_back(s);
       continue;
     }
-    const int centre = num_v + num_e + l_f.idx();
+    const int centre = num_v + num_c + f;
     const int first_spoke = static_cast<int>(segments.size());
-    for (int k = 0; k < n; ++k)  // spoke k: centre -> midpoint of side k
-      segments.push_back(spoke(centre, num_v + edge_of(hs[k]), l_f.idx(), 0.5 * (c[k] + c[(k + 1) % n])));
-    for (int k = 0; k < n; ++k) {
-      const int prev = (k + n - 1) % n;
-      const auto h = hs[k], hp = hs[prev];
+    for (int k = 0; k < m; ++k)  // spoke k: centre -> midpoint of side k
+      segments.push_back(spoke(centre, num_v + fs.chain[k], f, 0.5 * (polygon[k] + polygon[(k + 1) % m])));
+    for (int k = 0; k < m; ++k) {
+      const int prev = (k + m - 1) % m;
       SubPatch s;
-      s.nodes = {static_cast<int>(layout.from_vertex_handle(h).idx()), num_v + edge_of(h), centre,
-                 num_v + edge_of(hp)};
-      s.sides[0] = {2 * edge_of(h) + (is_first(h) ? 0 : 1), !is_first(h)};
+      s.nodes = {fs.corner_vertex[k], num_v + fs.chain[k], centre, num_v + fs.chain[prev]};
+      // Side 0: the first half of side k in face order; side 3: the second half of side prev.
+      s.sides[0] = {2 * fs.chain[k] + (fs.forward[k] ? 0 : 1), !fs.forward[k]};
       s.sides[1] = {first_spoke + k, true};
       s.sides[2] = {first_spoke + prev, false};
-      s.sides[3] = {2 * edge_of(hp) + (is_first(hp) ? 1 : 0), !is_first(hp)};
-      s.domain = {c[k], 0.5 * (c[k] + c[(k + 1) % n]), Eigen::Vector2d::Zero(), 0.5 * (c[prev] + c[k])};
-      s.face = l_f.idx();
+      s.sides[3] = {2 * fs.chain[prev] + (fs.forward[prev] ? 1 : 0), !fs.forward[prev]};
+      s.domain = {polygon[k], 0.5 * (polygon[k] + polygon[(k + 1) % m]), Eigen::Vector2d::Zero(),
+                  0.5 * (polygon[prev] + polygon[k])};
+      s.face = f;
       sub_patches.push_back(s);
     }
   }
@@ -187,8 +268,8 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
 
   // Segment lengths on the surface; spokes measured by lifting samples.
   for (auto& seg : segments) {
-    if (seg.layout_edge >= 0) {
-      seg.length = (seg.t1 - seg.t0) * network.path_length(seg.layout_edge);
+    if (seg.chain >= 0) {
+      seg.length = (seg.t1 - seg.t0) * chains[seg.chain].length;
       continue;
     }
     constexpr int kSamples = 32;
@@ -267,9 +348,9 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
     qm.point_normals.push_back(p.normal);
     return static_cast<int>(qm.points.size()) - 1;
   };
-  const embed::RefinableMesh& mesh = network.mesh;
   qm.node_points.assign(quad_layout.num_nodes, -1);
   for (int v = 0; v < num_v; ++v) {
+    if (!is_corner(layout.vertex_handle(v))) continue;  // a point on its side, like any other
     SurfacePoint p;
     const int t_v = network.landmarks[v];
     p.position = mesh.position(t_v);
@@ -277,8 +358,8 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
     qm.node_points[v] = add_point(p);
   }
   if (split) {
-    for (int e = 0; e < num_e; ++e) qm.node_points[num_v + e] = add_point(path_point(network, e, 0.5));
-    for (int f = 0; f < num_f; ++f) qm.node_points[num_v + num_e + f] = add_point(*maps[f].lift({0, 0}));
+    for (int c = 0; c < num_c; ++c) qm.node_points[num_v + c] = add_point(chain_point(mesh, chains[c], 0.5));
+    for (int f = 0; f < num_f; ++f) qm.node_points[num_v + num_c + f] = add_point(*maps[f].lift({0, 0}));
   }
   std::vector<std::vector<int>> segment_points(segments.size());
   for (size_t i = 0; i < segments.size(); ++i) {
@@ -287,8 +368,8 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
     int hint = 0;
     for (int k = 1; k < n; ++k) {
       const double s = double(k) / n;
-      if (seg.layout_edge >= 0) {
-        segment_points[i].push_back(add_point(path_point(network, seg.layout_edge, seg.t0 + s * (seg.t1 - seg.t0))));
+      if (seg.chain >= 0) {
+        segment_points[i].push_back(add_point(chain_point(mesh, chains[seg.chain], seg.t0 + s * (seg.t1 - seg.t0))));
       } else {
         const auto p = maps[seg.face].lift(seg.uv0 + s * (seg.uv1 - seg.uv0), &hint);
         if (!p) throw std::logic_error("spoke sample outside its patch");

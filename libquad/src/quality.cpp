@@ -122,8 +122,21 @@ QuadQuality measure_quality(const QuadMesh& mesh, int patch_count, const embed::
     Tree quad_tree(quad_triangles.begin(), quad_triangles.end());
     target_tree.accelerate_distance_queries();
     quad_tree.accelerate_distance_queries();
-    q.hausdorff_relative =
-        std::max(max_distance(quad_triangles, target_tree), max_distance(target_triangles, quad_tree)) / diagonal;
+    // The target's side: its vertices in patches, at most kMaxTargetSamples
+    // of them at an even stride (a refined target can have millions).
+    constexpr size_t kMaxTargetSamples = 200000;
+    std::vector<char> in_patch(target.num_vertices(), 0);
+    for (int f = 0; f < target.num_faces(); ++f)
+      if (face_patch[f] >= 0)
+        for (int v : target.face_vertices(f)) in_patch[v] = 1;
+    std::vector<int> samples;
+    for (int v = 0; v < target.num_vertices(); ++v)
+      if (in_patch[v]) samples.push_back(v);
+    const size_t stride = std::max<size_t>(1, samples.size() / kMaxTargetSamples);
+    double target_side = 0;
+    for (size_t i = 0; i < samples.size(); i += stride)
+      target_side = std::max(target_side, quad_tree.squared_distance(point(target.position(samples[i]))));
+    q.hausdorff_relative = std::max(max_distance(quad_triangles, target_tree), std::sqrt(target_side)) / diagonal;
   }
   return q;
 }

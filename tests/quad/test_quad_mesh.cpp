@@ -115,7 +115,7 @@ void check_structure(const quad::QuadMeshResult& r, const LayoutMesh& layout, bo
 
   // Corner valences: an interior layout vertex keeps its valence.
   for (auto v : layout.vertices()) {
-    if (layout.is_boundary(v)) continue;
+    if (layout.is_boundary(v) || layout.valence(v) == 2) continue;  // valence 2: not a corner
     REQUIRE(valence[m.node_points[v.idx()]] == static_cast<int>(layout.valence(v)));
   }
   if (ql.split) {
@@ -235,6 +235,43 @@ TEST_CASE("make_quad_mesh: triangle layout through the n-gon split", "[quad]") {
   const auto quality = quad::measure_quality(r.mesh, 12, e.network.mesh, e.network.face_patch);
   REQUIRE(quality.flipped_quads == 0);
   // Valence 3 at the 4 landmarks and the 4 face centres, 4 elsewhere.
+  REQUIRE(quality.irregular_valences == std::vector<std::pair<int, int>>{{3, 8}});
+}
+
+TEST_CASE("make_quad_mesh: valence-2 vertices are not corners", "[quad]") {
+  // The cube with every edge subdivided: octagons with four real corners.
+  const PolygonSoup cube = shapes::cube_layout();
+  PolygonSoup subdivided = cube;
+  std::map<std::pair<int, int>, int> midpoint;
+  for (auto& f : subdivided.faces) {
+    std::vector<int> g;
+    for (size_t k = 0; k < f.size(); ++k) {
+      const int a = f[k], b = f[(k + 1) % f.size()];
+      auto [it, fresh] = midpoint.emplace(std::make_pair(std::min(a, b), std::max(a, b)), 0);
+      if (fresh) {
+        it->second = static_cast<int>(subdivided.points.size());
+        subdivided.points.push_back((cube.points[a] + cube.points[b]).normalized());
+      }
+      g.push_back(a);
+      g.push_back(it->second);
+    }
+    f = g;
+  }
+  const PolygonSoup sphere = shapes::icosphere(8);
+  const Embedded e = embed_greedy_on(sphere, subdivided);
+  quad::QuadMeshOptions options;
+  options.edge_length = 0.2;
+  const auto r = quad::make_quad_mesh(e.network, options);
+  REQUIRE(!r.layout.split);
+  check_structure(r, e.layout, false);
+  REQUIRE(r.num_chords == 3);
+  REQUIRE(r.layout.patches.size() == 6);
+  // Each side is two layout edges through a landmark near the arc's
+  // midpoint, a little longer than the arc (acos(1/3) = 1.23): 6 or 7 quads.
+  for (const auto& c : r.patch_counts)
+    for (int n : c) REQUIRE((n == 6 || n == 7));
+  const auto quality = quad::measure_quality(r.mesh, 6, e.network.mesh, e.network.face_patch);
+  REQUIRE(quality.flipped_quads == 0);
   REQUIRE(quality.irregular_valences == std::vector<std::pair<int, int>>{{3, 8}});
 }
 

@@ -5,9 +5,12 @@
 // regular grid per sub-patch is lifted back to the surface; the grids share
 // their boundary vertices, so the result is one conforming quad mesh.
 //
-// A pure quad layout is used as it is. Any other layout is first made into
-// one by splitting every n-gon into n quads around a centre point (corner,
-// edge midpoint, centre, previous edge midpoint), as one Catmull-Clark step
+// Interior layout vertices of valence 2 are not corners: the edges through
+// them form one side (a "chain"), so a face whose sides are subdivided (the
+// Bunny layout's twenty-gons) is still a quad. A pure quad layout, counted
+// in corners, is used as it is. Any other layout is first made into one by
+// splitting every n-gon into n quads around a centre point (corner, side
+// midpoint, centre, previous side midpoint), as one Catmull-Clark step
 // would: then every sub-patch is a quad and the counts stay consistent.
 #include "embed/path_network.hpp"
 
@@ -31,8 +34,9 @@ struct QuadMeshOptions {
 struct QuadLayout {
   bool split = false;  ///< whether the n-gon split was applied
   /// Corners of every sub-patch, counter-clockwise, as node ids: layout
-  /// vertex v is v; in a split layout, the midpoint of layout edge e is
-  /// V + e and the centre of layout face f is V + E + f.
+  /// vertex v is v; in a split layout, the midpoint of side chain c is V + c
+  /// and the centre of layout face f is V + C + f (C chains; without
+  /// valence-2 vertices chain e is layout edge e, so C = E).
   std::vector<std::array<int, 4>> patches;
   std::vector<int> patch_face;  ///< layout face each sub-patch lies in
   int num_nodes = 0;
@@ -44,7 +48,7 @@ struct QuadMesh {
   std::vector<Eigen::Vector3d> point_normals;  ///< unit target normal under each point
   std::vector<std::array<int, 4>> quads;       ///< counter-clockwise seen from outside
   std::vector<int> quad_patch;                 ///< sub-patch of each quad (index into QuadLayout::patches)
-  std::vector<int> node_points;                ///< point of each quad-layout node
+  std::vector<int> node_points;                ///< point of each quad-layout node (-1: not a node, e.g. valence 2)
 };
 
 struct QuadMeshResult {
@@ -74,8 +78,9 @@ struct QuadQuality {
   int flipped_quads = 0;     ///< a corner turns against the surface normal
   int degenerate_quads = 0;  ///< an edge shorter than 1e-12 of the bounding-box diagonal
   /// Two-sided Hausdorff distance between the quad mesh (split into
-  /// triangles) and the target, relative to the target's bounding-box diagonal;
-  /// sampled at vertices, edge midpoints and face centres of both.
+  /// triangles) and the target, relative to the target's bounding-box
+  /// diagonal; sampled at the quad triangles' vertices, edge midpoints and
+  /// centres, and at up to 200000 target vertices.
   double hausdorff_relative = 0;
   /// Interior vertex valence (quads around it) -> number of such vertices, for valence != 4.
   std::vector<std::pair<int, int>> irregular_valences;
