@@ -9,3 +9,7 @@ target_link_libraries(embed_bench PRIVATE embed::embed embed::io quad::quad CLI1
 add_executable(quadmesh quadmesh.cpp)
 set_target_properties(quadmesh PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(quadmesh PRIVATE embed::embed embed::io quad::quad CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(crossparam crossparam.cpp)
+set_target_properties(crossparam PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(crossparam PRIVATE embed::embed embed::io map::map CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -12,9 +12,9 @@ catch_discover_tests(test_apps)
 find_program(NODE_EXECUTABLE node)
 set(LE_GLTF_VALIDATOR_MODULES "${PROJECT_BINARY_DIR}/node_modules")
 if(NODE_EXECUTABLE AND EXISTS "${LE_GLTF_VALIDATOR_MODULES}/gltf-validator")
-  add_test(NAME "embed and quadmesh: glb files pass the Khronos glTF validator"
+  add_test(NAME "embed, quadmesh, crossparam: glb files pass the Khronos glTF validator"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_validator.sh $<TARGET_FILE:embed_app> $<TARGET_FILE:quadmesh>
-                   ${PROJECT_SOURCE_DIR} ${LE_GLTF_VALIDATOR_MODULES})
+                   $<TARGET_FILE:crossparam> ${PROJECT_SOURCE_DIR} ${LE_GLTF_VALIDATOR_MODULES})
 else()
   message(STATUS "glTF validator not installed; its test is not registered (scripts/run-tests.sh installs it)")
 endif()
@@ -30,10 +30,22 @@ add_dependencies(test_quadmesh_cli quadmesh)
 catch_discover_tests(test_quadmesh_cli)
 
 if(XVFB_RUN)
-  add_test(NAME "quadmesh: renders quads.png under xvfb"
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/quadmesh_render.sh ${XVFB_RUN} $<TARGET_FILE:quadmesh> ${PROJECT_SOURCE_DIR})
+  add_test(NAME "quadmesh and crossparam: render their PNGs under xvfb"
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_outputs.sh ${XVFB_RUN} $<TARGET_FILE:quadmesh>
+                   $<TARGET_FILE:crossparam> ${PROJECT_SOURCE_DIR})
   if(LE_SANITIZE)
     # Mesa's driver leaks on unload; see tests/CMakeLists.txt.
-    set_tests_properties("quadmesh: renders quads.png under xvfb" PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    set_tests_properties("quadmesh and crossparam: render their PNGs under xvfb" PROPERTIES
+                         ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   endif()
 endif()
+
+add_executable(test_crossparam_cli test_crossparam_cli.cpp)
+target_link_libraries(test_crossparam_cli PRIVATE test_main embed::embed map::map nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
+target_include_directories(test_crossparam_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../embed)
+target_compile_definitions(test_crossparam_cli PRIVATE
+  LE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LE_SHARED_DATA="${LE_SHARED_DATA}"
+  CROSSPARAM_EXE="$<TARGET_FILE:crossparam>")
+add_dependencies(test_crossparam_cli crossparam)
+catch_discover_tests(test_crossparam_cli)

@@ -1,0 +1,144 @@
+// End-to-end tests of the `crossparam` program: outputs, the map file, refusals.
+#include "embed/refinable_mesh.hpp"
+#include "embed/shapes.hpp"
+#include "map/surface_map.hpp"
+#include "test_util.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+#include <tiny_gltf.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+using namespace embed;
+using namespace embed::testing;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunResult {
+  int exit_code;
+  std::string output;
+};
+
+RunResult run(const std::string& args, const TempDir& dir) {
+  const std::string log = dir.file("log.txt");
+  const int status =
+      std::system(("env -u DISPLAY " + std::string(CROSSPARAM_EXE) + " " + args + " > " + log + " 2>&1").c_str());
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+}
+
+nlohmann::json read_report(const std::string& out) {
+  std::ifstream in(fs::path(out) / "report.json");
+  return nlohmann::json::parse(in);
+}
+
+int count_faces(const std::string& obj) {
+  std::ifstream in(obj);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) n += line.rfind("f ", 0) == 0;
+  return n;
+}
+
+/// A sphere and its affine stretch, the cube layout, the same landmark vertices on both.
+struct Pair {
+  std::string a, b, layout, landmarks;
+  PolygonSoup sphere, stretched;
+};
+
+Pair make_pair(const TempDir& dir) {
+  Pair p;
+  p.sphere = shapes::icosphere(8);
+  p.stretched = p.sphere;
+  for (auto& x : p.stretched.points) x = x.cwiseProduct(Eigen::Vector3d(1.4, 1.0, 0.7));
+  p.a = write_obj(dir.file("a.obj"), p.sphere);
+  p.b = write_obj(dir.file("b.obj"), p.stretched);
+  const PolygonSoup cube = shapes::cube_layout();
+  p.layout = write_obj(dir.file("cube.obj"), cube);
+  std::string lm;
+  for (int v : nearest_vertices(p.sphere, cube)) lm += std::to_string(v) + "\n";
+  p.landmarks = write_text(dir.file("lm.txt"), lm);
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("crossparam: a sphere and its stretch, every output and the map file", "[apps]") {
+  TempDir dir;
+  const Pair p = make_pair(dir);
+  const std::string out = dir.file("out");
+  const auto r = run("--layout " + p.layout + " " + p.a + " " + p.b + " --landmarks-a " + p.landmarks +
+                         " --landmarks-b " + p.landmarks + " --algo praun --preview --out " + out,
+                     dir);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  for (const char* name : {"map.txt", "a_as_b.obj", "b_as_a.obj", "a_distortion.vtp", "b_distortion.vtp",
+                           "paths_a.vtp", "paths_b.vtp", "report.json", "a_textured.glb", "b_textured.glb"})
+    REQUIRE(fs::file_size(fs::path(out) / name) > 0);
+  REQUIRE(r.output.find("preview.png not rendered") != std::string::npos);
+  const auto report = read_report(out);
+  REQUIRE(report["flipped_triangles"] == 0);
+  REQUIRE(report["a_to_b"]["mean_conformal_ratio"].get<double>() >= 1.0);
+
+  // The map file loads; both meshes have the sphere's connectivity, so the
+  // re-meshed OBJs have its face count.
+  const auto m = map::read_map((fs::path(out) / "map.txt").string());
+  REQUIRE(m.a_to_b.image.size() == p.sphere.points.size());
+  REQUIRE(m.b_to_a.image.size() == p.stretched.points.size());
+  REQUIRE(count_faces((fs::path(out) / "a_as_b.obj").string()) == static_cast<int>(p.stretched.faces.size()));
+  // B's vertices mapped to A lie on the unit sphere's polyhedron: within its chord error.
+  const RefinableMesh a_mesh(p.sphere);
+  for (const auto& x : m.b_to_a.image) {
+    const double radius = map::position(a_mesh, x).norm();
+    REQUIRE(radius <= 1 + 1e-9);
+    REQUIRE(radius > 0.98);
+  }
+
+  // B's texture coordinates are A's carried over: one per vertex of B, in the glb.
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  REQUIRE(loader.LoadBinaryFromFile(&model, &err, &warn, (fs::path(out) / "b_textured.glb").string()));
+  const auto& prim = model.meshes.at(0).primitives.at(0);
+  REQUIRE(model.accessors[prim.attributes.at("TEXCOORD_0")].count == p.stretched.points.size());
+  REQUIRE(model.images.size() == 1);
+}
+
+TEST_CASE("crossparam: refusals exit with 2 and write nothing", "[apps]") {
+  TempDir dir;
+  const Pair p = make_pair(dir);
+  const std::string out = dir.file("out");
+  auto refused = [&](const std::string& args, const std::string& message) {
+    const auto r = run(args + " --algo praun --out " + out, dir);
+    INFO(r.output);
+    REQUIRE(r.exit_code == 2);
+    REQUIRE(r.output.find(message) != std::string::npos);
+    REQUIRE(!fs::exists(out));
+  };
+  const std::string base = "--layout " + p.layout + " " + p.a + " " + p.b + " --landmarks-a " + p.landmarks;
+  SECTION("different landmark counts") {
+    refused(base + " --landmarks-b " + write_text(dir.file("seven.txt"), "1\n2\n3\n4\n5\n6\n7\n"), "seven.txt");
+  }
+  SECTION("a layout for B with other faces") {
+    // The cube with one quad split into two triangles: 8 vertices, 7 faces.
+    PolygonSoup other = shapes::cube_layout();
+    const auto q = other.faces[0];
+    other.faces[0] = {q[0], q[1], q[2]};
+    other.faces.push_back({q[0], q[2], q[3]});
+    refused(base + " --landmarks-b " + p.landmarks + " --layout-b " + write_obj(dir.file("other.obj"), other),
+            "layouts differ");
+  }
+  SECTION("genus mismatch") {
+    const std::string torus = shared_data("github-odedstein-meshes/objects/torus/torus.obj");
+    if (torus.empty()) return;
+    refused("--layout " + p.layout + " " + p.a + " " + torus + " --landmarks-a " + p.landmarks, "genus");
+  }
+}
