@@ -4,7 +4,7 @@ target_link_libraries(embed_app PRIVATE embed::embed embed::io CLI11::CLI11 nloh
 
 add_executable(embed_bench embed_bench.cpp)
 set_target_properties(embed_bench PROPERTIES OUTPUT_NAME embed-bench RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-target_link_libraries(embed_bench PRIVATE embed::embed embed::io quad::quad CLI11::CLI11)
+target_link_libraries(embed_bench PRIVATE embed::embed embed::io quad::quad map::map CLI11::CLI11)
 
 add_executable(quadmesh quadmesh.cpp)
 set_target_properties(quadmesh PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -6,6 +6,8 @@
 //             cases finished over time
 //   quad      embedding (--embed-algo), smoothing, quad mesh and its quality,
 //             with and without smoothing, one row each
+//   map       model pairs with a common layout: embedding both, smoothing,
+//             the cross-parameterization, its flips and distortion
 // Not a test: numbers go to docs/BENCHMARKS.md.
 #include "embed/branch_and_bound.hpp"
 #include "embed/greedy.hpp"
@@ -14,6 +16,7 @@
 #include "embed/run.hpp"
 #include "embed/shapes.hpp"
 #include "embed/smoothing.hpp"
+#include "map/surface_map.hpp"
 #include "quad/quad_mesh.hpp"
 
 #include <CLI/CLI.hpp>
@@ -176,6 +179,48 @@ void run_quad(const std::vector<Case>& cases, const std::string& algo_name, doub
   }
 }
 
+void run_map(const std::string& data, const std::string& filter, const std::string& algo_name) {
+  const std::string synth = data + "/synthetic/";
+  struct Pair {
+    std::string a, b, layout;
+  };
+  const std::vector<Pair> pairs = {{"sphere_f5120_fps_s1", "ellipsoid_f8000_random_s2", "cube"},
+                                   {"sphere_f5120_fps_s1", "bumpy_f5120_canonical_s0", "icosahedron"},
+                                   {"bumpy_f20480_fps_s3", "dumbbell_f20480_fps_s4", "octahedron"},
+                                   {"ellipsoid_f2000_canonical_s0", "dumbbell_f5120_canonical_s0", "cube"}};
+  std::printf("%-58s %8s %8s %7s %7s %9s %9s %9s %9s\n", "pair", "embed_s", "map_s", "flip_ab", "flip_ba",
+              "mean_conf", "max_conf", "mean_area", "mean_SD");
+  for (const auto& p : pairs) {
+    const std::string name = p.a + " -> " + p.b + " (" + p.layout + ")";
+    if (!filter.empty() && name.find(filter) == std::string::npos) continue;
+    if (!std::filesystem::exists(synth + p.a)) continue;
+    auto load = [&](const std::string& shape) {
+      return from_files(synth + shape + "/target.obj", synth + shape + "/layout_" + p.layout + ".obj",
+                        synth + shape + "/landmarks_" + p.layout + ".vts", false);
+    };
+    const embed::Problem pa = load(p.a), pb = load(p.b);
+    embed::EmbedSettings settings;
+    settings.algorithm = *embed::parse_algorithm(algo_name);
+    settings.branch_and_bound.threads = 1;
+    const auto t0 = std::chrono::steady_clock::now();
+    embed::Embedding ea(pa.layout, pa.target, pa.landmarks), eb(pb.layout, pb.target, pb.landmarks);
+    if (!embed::run_embedding(ea, settings).complete || !embed::run_embedding(eb, settings).complete) {
+      std::printf("%-58s no complete embedding\n", name.c_str());
+      continue;
+    }
+    embed::PathNetwork na = embed::make_path_network(ea), nb = embed::make_path_network(eb);
+    embed::smooth_paths(na);
+    embed::smooth_paths(nb);
+    const double embed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const map::CrossParameterization m = map::cross_parameterize(na, pa.target, nb, pb.target);
+    const auto& d = m.distortion_a_to_b;
+    std::printf("%-58s %8.2f %8.3f %7d %7d %9.3f %9.2f %9.3f %9.3f\n", name.c_str(), embed_s, m.seconds,
+                d.flipped_count, m.distortion_b_to_a.flipped_count, d.mean_conformal_ratio, d.max_conformal_ratio,
+                d.mean_area_ratio, d.mean_symmetric_dirichlet);
+    std::fflush(stdout);
+  }
+}
+
 void run_ablation(const std::vector<Case>& cases, embed::BranchAndBoundSettings base, const std::string& plot) {
   // As in the paper's ablation, no greedy incumbent, so that only the
   // search's own features are compared.
@@ -235,10 +280,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> algo_names = {"greedy", "praun", "kraevoy", "schreiner"};
   embed::BranchAndBoundSettings bnb;
   bnb.time_limit_s = 60;
-  app.add_option("--mode", mode, "greedy, bnb, ablation or quad")
-      ->check(CLI::IsMember({"greedy", "bnb", "ablation", "quad"}));
+  app.add_option("--mode", mode, "greedy, bnb, ablation, quad or map")
+      ->check(CLI::IsMember({"greedy", "bnb", "ablation", "quad", "map"}));
   std::string embed_algo = "kraevoy";
-  app.add_option("--embed-algo", embed_algo, "quad mode: embedding algorithm (bnb uses --time-limit)")
+  app.add_option("--embed-algo", embed_algo, "quad and map modes: embedding algorithm (bnb uses --time-limit)")
       ->check(CLI::IsMember({"bnb", "greedy", "praun", "kraevoy", "schreiner"}))
       ->default_val("kraevoy");
   app.add_option("--data", data, "folder of the shared test data")->default_val("../shared/data");
@@ -256,6 +301,7 @@ int main(int argc, char** argv) {
   if (mode == "greedy") run_greedy(cases, algo_names);
   else if (mode == "bnb") run_bnb(cases, bnb);
   else if (mode == "quad") run_quad(cases, embed_algo, bnb.time_limit_s);
+  else if (mode == "map") run_map(data, filter, embed_algo);
   else run_ablation(cases, bnb, plot);
   return 0;
 }
