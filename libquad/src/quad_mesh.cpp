@@ -27,6 +27,35 @@ struct Segment {
   double length = 0;
 };
 
+/// A side of a sub-patch in its face's domain, parametrised by the 3D arc
+/// length fraction along the side (so a side sample at fraction s of the
+/// surface path sits at at(s) in the domain): piecewise linear through knots.
+struct DomainCurve {
+  std::vector<double> t;  ///< increasing, from 0 to 1
+  std::vector<Eigen::Vector2d> p;
+  Eigen::Vector2d at(double s) const {
+    const size_t i = std::clamp<size_t>(std::upper_bound(t.begin(), t.end(), s) - t.begin(), 1, t.size() - 1);
+    const double span = t[i] - t[i - 1];
+    const double w = span > 0 ? std::clamp((s - t[i - 1]) / span, 0.0, 1.0) : 0.0;
+    return (1 - w) * p[i - 1] + w * p[i];
+  }
+  /// The part for s in [a, b], reparametrised to [0, 1].
+  DomainCurve part(double a, double b) const {
+    DomainCurve c;
+    c.t.push_back(0);
+    c.p.push_back(at(a));
+    for (size_t i = 0; i < t.size(); ++i)
+      if (t[i] > a && t[i] < b) {
+        c.t.push_back((t[i] - a) / (b - a));
+        c.p.push_back(p[i]);
+      }
+    c.t.push_back(1);
+    c.p.push_back(at(b));
+    return c;
+  }
+  static DomainCurve line(const Eigen::Vector2d& from, const Eigen::Vector2d& to) { return {{0, 1}, {from, to}}; }
+};
+
 struct Side {
   int segment;
   bool reversed;  ///< runs from the segment's to_node to its from_node
@@ -35,8 +64,16 @@ struct Side {
 struct SubPatch {
   std::array<int, 4> nodes;
   std::array<Side, 4> sides;  ///< side k runs from nodes[k] to nodes[k+1]
-  std::array<Eigen::Vector2d, 4> domain;  ///< corners in the face's domain
+  /// Side k in the face's domain, from nodes[k] to nodes[k+1]; the grid
+  /// inside is their Coons patch (bilinear when all four are straight).
+  std::array<DomainCurve, 4> domain;
   int face;
+
+  Eigen::Vector2d coons(double u, double v) const {
+    const Eigen::Vector2d q0 = domain[0].at(0), q1 = domain[1].at(0), q2 = domain[2].at(0), q3 = domain[3].at(0);
+    return (1 - v) * domain[0].at(u) + v * domain[2].at(1 - u) + (1 - u) * domain[3].at(1 - v) + u * domain[1].at(v) -
+           ((1 - u) * (1 - v) * q0 + u * (1 - v) * q1 + u * v * q2 + (1 - u) * v * q3);
+  }
 };
 
 int find_root(std::vector<int>& parent, int x) {
@@ -142,13 +179,17 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
   }
   const int num_c = static_cast<int>(chains.size());
 
-  // Per face: its sides (chain, forward?) from its first corner on, and the
-  // domain position of every halfedge's start: real corners on the regular
-  // polygon, valence-2 vertices on the side by arc length.
+  // Per face: its sides (chain, forward?) from its first corner on. The
+  // patch is mapped onto the regular polygon with a corner at every
+  // halfedge's start, valence-2 vertices included: strictly convex, so
+  // regions behind a valence-2 vertex are not squeezed against a straight
+  // side (on the Bunny that squeezing went below double precision). Each side
+  // is then a convex chain in the domain.
   struct FaceSides {
     std::vector<int> chain;
     std::vector<char> forward;
     std::vector<int> corner_vertex;
+    std::vector<DomainCurve> curve;  ///< per side, in face order
   };
   std::vector<FaceSides> face_sides(num_f);
   std::vector<PatchParametrization> maps;
@@ -171,18 +212,19 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
     if (m < 3)
       throw embed::InputError("layout face " + std::to_string(l_f.idx()) + " has " + std::to_string(m) +
                               " corners (vertices of valence other than 2); at least 3 are needed");
-    const auto polygon = regular_polygon(m);
-    std::vector<Eigen::Vector2d> corners(n);
+    const auto corners = regular_polygon(n);
     for (int side = 0, k = 0; side < m; ++side) {
       const Chain& c = chains[fs.chain[side]];
-      const Eigen::Vector2d &c0 = polygon[side], &c1 = polygon[(side + 1) % m];
+      DomainCurve curve;
       double walked = 0;
       for (size_t j = 0; j < c.halfedges.size(); ++j, ++k) {
-        corners[(first + k) % n] = c0 + (walked / c.length) * (c1 - c0);
-        // The halfedges of this side in face order, and their lengths.
-        const auto h = hs[(first + k) % n];
-        walked += network.path_length(layout.edge_handle(h).idx());
+        curve.t.push_back(walked / c.length);
+        curve.p.push_back(corners[(first + k) % n]);
+        walked += network.path_length(layout.edge_handle(hs[(first + k) % n]).idx());
       }
+      curve.t.push_back(1);
+      curve.p.push_back(corners[(first + k) % n]);
+      fs.curve.push_back(std::move(curve));
     }
     maps.emplace_back(patch_mesh, l_f.idx(), corners);
     if (maps.back().map().weights == embed::DiskMapWeights::Uniform) {
@@ -230,13 +272,12 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
   for (int f = 0; f < num_f; ++f) {
     const FaceSides& fs = face_sides[f];
     const int m = static_cast<int>(fs.chain.size());
-    const auto polygon = regular_polygon(m);
     if (!split) {
       SubPatch s;
       for (int k = 0; k < 4; ++k) {
         s.nodes[k] = fs.corner_vertex[k];
         s.sides[k] = {fs.chain[k], !fs.forward[k]};
-        s.domain[k] = polygon[k];
+        s.domain[k] = fs.curve[k];
       }
       s.face = f;
       sub_patches.push_back(s);
@@ -245,7 +286,7 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
     const int centre = num_v + num_c + f;
     const int first_spoke = static_cast<int>(segments.size());
     for (int k = 0; k < m; ++k)  // spoke k: centre -> midpoint of side k
-      segments.push_back(spoke(centre, num_v + fs.chain[k], f, 0.5 * (polygon[k] + polygon[(k + 1) % m])));
+      segments.push_back(spoke(centre, num_v + fs.chain[k], f, fs.curve[k].at(0.5)));
     for (int k = 0; k < m; ++k) {
       const int prev = (k + m - 1) % m;
       SubPatch s;
@@ -255,8 +296,9 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
       s.sides[1] = {first_spoke + k, true};
       s.sides[2] = {first_spoke + prev, false};
       s.sides[3] = {2 * fs.chain[prev] + (fs.forward[prev] ? 1 : 0), !fs.forward[prev]};
-      s.domain = {polygon[k], 0.5 * (polygon[k] + polygon[(k + 1) % m]), Eigen::Vector2d::Zero(),
-                  0.5 * (polygon[prev] + polygon[k])};
+      const Eigen::Vector2d centre_uv = Eigen::Vector2d::Zero();
+      s.domain = {fs.curve[k].part(0, 0.5), DomainCurve::line(fs.curve[k].at(0.5), centre_uv),
+                  DomainCurve::line(centre_uv, fs.curve[prev].at(0.5)), fs.curve[prev].part(0.5, 1)};
       s.face = f;
       sub_patches.push_back(s);
     }
@@ -402,8 +444,7 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
         else if (left) at(i, j) = side_point(3, b - j, b);
         else {
           const double u = double(i) / a, v = double(j) / b;
-          const Eigen::Vector2d uv = (1 - u) * (1 - v) * s.domain[0] + u * (1 - v) * s.domain[1] +
-                                     u * v * s.domain[2] + (1 - u) * v * s.domain[3];
+          const Eigen::Vector2d uv = s.coons(u, v);
           const auto p = maps[s.face].lift(uv, &hint);
           if (!p) throw std::logic_error("grid sample outside its patch");
           at(i, j) = add_point(*p);
