@@ -196,6 +196,9 @@ int main(int argc, char** argv) {
       if (!no_smooth) m->smoothing = embed::smooth_paths(m->network);
       say(std::string("embedded the layout into ") + (is_a ? "A" : "B") + ", cost " + std::to_string(m->embedded.cost));
     }
+    if (a.problem.layout_topology.num_boundary_loops > 0)
+      throw embed::InputError("layout '" + layout + "' has a boundary: a disk layout maps only the region inside " +
+                              "it, and crossparam maps whole models (use closed layouts)");
     if (a.problem.layout_flipped != b.problem.layout_flipped)
       throw embed::InputError("the layout faces along A's surface but against B's (or the other way round): "
                               "the two models are oriented differently");

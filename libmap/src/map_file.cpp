@@ -10,6 +10,7 @@
 
 #include "embed/errors.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <locale>
@@ -56,14 +57,19 @@ public:
   }
   VertexMap points(long count, long faces) {
     VertexMap m;
-    m.image.resize(count);
-    for (auto& p : m.image) {
+    // The header's count is not trusted with memory before the lines exist.
+    m.image.reserve(static_cast<size_t>(std::min<long>(count, 1 << 20)));
+    for (long i = 0; i < count; ++i) {
+      SurfacePoint p;
       auto s = line();
       if (!(s >> p.face >> p.barycentric[0] >> p.barycentric[1] >> p.barycentric[2]))
         fail("expected '<face> <b0> <b1> <b2>'");
       if (p.face < -1 || p.face >= faces) fail("face " + std::to_string(p.face) + " out of range");
-      if (!p.barycentric.allFinite() || p.barycentric.minCoeff() < -1e-9 || std::abs(p.barycentric.sum() - 1) > 1e-6)
+      // Face -1: a vertex outside every patch of a disk layout.
+      if (p.face >= 0 && (!p.barycentric.allFinite() || p.barycentric.minCoeff() < -1e-9 ||
+                          std::abs(p.barycentric.sum() - 1) > 1e-6))
         fail("barycentric coordinates must be non-negative and sum to 1");
+      m.image.push_back(p);
     }
     return m;
   }

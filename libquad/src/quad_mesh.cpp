@@ -6,6 +6,7 @@
 
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -102,12 +103,15 @@ SurfacePoint chain_point(const embed::RefinableMesh& mesh, const Chain& chain, d
       const double s = std::clamp((target - walked) / len, 0.0, 1.0);
       const int h = mesh.find_halfedge(path[i], path[i + 1]);
       SurfacePoint p;
-      p.face = mesh.face(h);
       p.position = (1 - s) * a + s * b;
-      // Normal of a point on an edge: mean of its two faces'.
-      Eigen::Vector3d n = mesh.face_area_normal(p.face).normalized();
-      const int g = mesh.face(embed::RefinableMesh::twin(h));
-      if (g != embed::RefinableMesh::kInvalid) n += mesh.face_area_normal(g).normalized();
+      // Normal of a point on an edge: mean of its faces' (one on the target boundary).
+      Eigen::Vector3d n = Eigen::Vector3d::Zero();
+      for (int side : {h, embed::RefinableMesh::twin(h)}) {
+        const int f = mesh.face(side);
+        if (f == embed::RefinableMesh::kInvalid) continue;
+        if (p.face < 0) p.face = f;
+        n += mesh.face_area_normal(f).normalized();
+      }
       p.normal = n.normalized();
       return p;
     }
@@ -161,7 +165,6 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
       for (auto g : layout.voh_range(v))
         if (g != layout.opposite_halfedge_handle(h)) next = g;
       h = next;
-      if (h == l_h) throw embed::InputError("layout has a loop of valence-2 vertices without a corner");
     }
     const int id = static_cast<int>(chains.size());
     for (auto g : c.halfedges) {
@@ -350,16 +353,18 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
   result.num_chords = static_cast<int>(chord_length.size());
   for (size_t c = 0; c < chord_length.size(); ++c) chord_length[c] /= chord_members[c];
 
+  // Counts in double first: a tiny edge length must be refused, not overflow an int.
+  constexpr double kMaxQuads = 20'000'000;
   auto counts_for = [&](double edge_length) {
     std::vector<int> counts(chord_length.size());
     for (size_t c = 0; c < counts.size(); ++c)
-      counts[c] = std::max(1, static_cast<int>(std::lround(chord_length[c] / edge_length)));
+      counts[c] = static_cast<int>(std::clamp(std::round(chord_length[c] / edge_length), 1.0, kMaxQuads + 1));
     return counts;
   };
   auto quad_count = [&](const std::vector<int>& counts) {
-    long long total = 0;
+    double total = 0;
     for (const auto& s : sub_patches)
-      total += static_cast<long long>(counts[chord[s.sides[0].segment]]) * counts[chord[s.sides[1].segment]];
+      total += static_cast<double>(counts[chord[s.sides[0].segment]]) * counts[chord[s.sides[1].segment]];
     return total;
   };
   double edge_length = options.edge_length > 0 ? options.edge_length : mean_original_edge_length(network.mesh);
@@ -372,16 +377,17 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
       const double mid = std::sqrt(lo * hi);
       (quad_count(counts_for(mid)) >= options.faces ? lo : hi) = mid;
     }
-    const long long n_lo = quad_count(counts_for(lo)), n_hi = quad_count(counts_for(hi));
-    edge_length = std::llabs(n_lo - options.faces) <= std::llabs(n_hi - options.faces) ? lo : hi;
+    const double n_lo = quad_count(counts_for(lo)), n_hi = quad_count(counts_for(hi));
+    edge_length = std::abs(n_lo - options.faces) <= std::abs(n_hi - options.faces) ? lo : hi;
   }
   result.edge_length = edge_length;
   const std::vector<int> counts = counts_for(edge_length);
-  constexpr long long kMaxQuads = 20'000'000;
-  if (quad_count(counts) > kMaxQuads)
-    throw embed::InputError("edge length " + std::to_string(edge_length) + " would give " +
-                                std::to_string(quad_count(counts)) + " quads (limit " +
-                                std::to_string(kMaxQuads) + ")");
+  if (quad_count(counts) > kMaxQuads) {
+    char message[200];
+    std::snprintf(message, sizeof(message), "edge length %g would give %.3g quads (limit %.3g)", edge_length,
+                  quad_count(counts), kMaxQuads);
+    throw embed::InputError(message);
+  }
 
   // Points: nodes, then the interior samples of every segment, then grids.
   QuadMesh& qm = result.mesh;

@@ -132,7 +132,7 @@ QuadQuality measure_quality(const QuadMesh& mesh, int patch_count, const embed::
     std::vector<int> samples;
     for (int v = 0; v < target.num_vertices(); ++v)
       if (in_patch[v]) samples.push_back(v);
-    const size_t stride = std::max<size_t>(1, samples.size() / kMaxTargetSamples);
+    const size_t stride = std::max<size_t>(1, (samples.size() + kMaxTargetSamples - 1) / kMaxTargetSamples);
     double target_side = 0;
     for (size_t i = 0; i < samples.size(); i += stride)
       target_side = std::max(target_side, quad_tree.squared_distance(point(target.position(samples[i]))));

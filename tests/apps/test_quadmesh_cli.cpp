@@ -152,6 +152,10 @@ TEST_CASE("quadmesh: refusals exit with 2 and write nothing", "[apps]") {
     refused("--layout " + cube + " " + sphere + " --edge-length 0", "--edge-length must be a positive length");
     refused("--layout " + cube + " " + sphere + " --edge-length -1", "--edge-length must be a positive length");
   }
+  SECTION("an edge length asking for too many quads") {
+    refused("--layout " + cube + " " + sphere + " --edge-length 1e-9 --algo greedy", "would give");
+    refused("--layout " + cube + " " + sphere + " --edge-length 1e-300 --algo greedy", "would give");
+  }
   SECTION("a layout that cannot be embedded") {
     // Seeded random landmarks on which shortest-first blocks an edge.
     const PolygonSoup s = shapes::icosphere(8);

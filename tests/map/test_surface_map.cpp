@@ -189,4 +189,9 @@ TEST_CASE("map file: round trip and refusals", "[map]") {
   write_text(dir.file("bad.txt"), "crossparam-map 1\na 1 1\nb 1 1\na_to_b\n5 1 0 0\nb_to_a\n0 1 0 0\n");
   REQUIRE_THROWS_WITH(map::read_map(dir.file("bad.txt")), Catch::Contains("line 5") && Catch::Contains("out of range"));
   REQUIRE_THROWS_AS(map::read_map(dir.file("missing.txt")), InputError);
+  // Face -1 (a vertex outside a disk layout's patches) reads back as written.
+  write_text(dir.file("outside.txt"), "crossparam-map 1\na 2 1\nb 1 1\na_to_b\n0 1 0 0\n-1 0 0 0\nb_to_a\n0 0.5 0.5 0\n");
+  const auto outside = map::read_map(dir.file("outside.txt"));
+  REQUIRE(outside.a_to_b.image[1].face == -1);
+  REQUIRE(outside.b_to_a.image[0].barycentric == Eigen::Vector3d(0.5, 0.5, 0));
 }

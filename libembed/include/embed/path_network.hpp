@@ -38,5 +38,7 @@ struct PathNetwork {
 
 /// Copies the embedding's current state (patches only when it is complete).
 PathNetwork make_path_network(const Embedding& embedding);
+/// The network points at the embedding's layout: a temporary would dangle.
+PathNetwork make_path_network(Embedding&&) = delete;
 
 }  // namespace embed

@@ -54,6 +54,8 @@ public:
   /// spaced by arc length. @throw std::runtime_error if the map folds even
   /// with uniform weights.
   PatchParametrization(const PatchMesh& patch_mesh, int layout_face, std::vector<Eigen::Vector2d> corners);
+  /// It keeps a pointer to the patch mesh: a temporary would dangle.
+  PatchParametrization(PatchMesh&&, int, std::vector<Eigen::Vector2d>) = delete;
 
   int layout_face() const { return layout_face_; }
   const std::vector<Eigen::Vector2d>& corners() const { return corners_; }
