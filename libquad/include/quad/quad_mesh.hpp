@@ -80,7 +80,8 @@ struct QuadQuality {
   /// Two-sided Hausdorff distance between the quad mesh (split into
   /// triangles) and the target, relative to the target's bounding-box
   /// diagonal; sampled at the quad triangles' vertices, edge midpoints and
-  /// centres, and at up to 200000 target vertices.
+  /// centres, and at up to 200000 target vertices (of the unrefined target
+  /// when the patches cover it all).
   double hausdorff_relative = 0;
   /// Interior vertex valence (quads around it) -> number of such vertices, for valence != 4.
   std::vector<std::pair<int, int>> irregular_valences;
@@ -91,9 +92,11 @@ struct QuadQuality {
 /// ((e_next x e_prev) . n) / (|e_next| |e_prev|), n the mean target normal of its points.
 std::vector<double> scaled_jacobians(const QuadMesh& mesh);
 
-/// `target` and `face_patch` as in embed::PathNetwork: faces outside every patch
-/// (beyond a disk layout) are not part of the Hausdorff comparison.
-QuadQuality measure_quality(const QuadMesh& mesh, int patch_count, const embed::RefinableMesh& target,
-                            const std::vector<int>& face_patch);
+/// `refined_target` and `refined_face_patch` as in embed::PathNetwork: faces
+/// outside every patch (beyond a disk layout) are not part of the Hausdorff
+/// comparison. When the patches cover everything, the comparison uses the
+/// target with its refinement undone (the same surface, fewer slivers).
+QuadQuality measure_quality(const QuadMesh& mesh, int patch_count, const embed::RefinableMesh& refined_target,
+                            const std::vector<int>& refined_face_patch);
 
 }  // namespace quad
