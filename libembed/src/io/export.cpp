@@ -6,6 +6,8 @@
 // writing the file itself throw std::runtime_error naming the path.
 #include "embed/io/export.hpp"
 
+#include "writer_util.hpp"
+
 #include <Eigen/Geometry>  // cross()
 #include <tiny_gltf.h>  // declarations only; the implementation is in libtinygltf.so
 
@@ -35,6 +37,9 @@
 namespace embed::io {
 
 namespace {
+
+using writer_util::add_accessor;
+using writer_util::write_polydata;
 
 // ---------------------------------------------------------------------------
 // Validation
@@ -87,26 +92,6 @@ void check_polylines(const char* writer, const std::string& path, const LabeledP
 // ---------------------------------------------------------------------------
 // VTK
 
-/// Collects the messages of ErrorEvents so they end up in our exception
-/// instead of VTK's output window (stderr). VTK formats them as
-/// "ERROR: In file, line N\nClass (0x...): text\n\n"; only "text" is kept.
-class ErrorCollector : public vtkCommand {
-public:
-  static ErrorCollector* New() { return new ErrorCollector; }
-  void Execute(vtkObject*, unsigned long, void* call_data) override {
-    if (call_data == nullptr) return;
-    std::istringstream lines(static_cast<const char*>(call_data));
-    std::string line;
-    while (std::getline(lines, line)) {
-      if (line.empty() || line.rfind("ERROR: In ", 0) == 0) continue;
-      const auto colon = line.find("): ");
-      if (colon != std::string::npos) line.erase(0, colon + 3);
-      if (!messages.empty()) messages += "; ";
-      messages += line;
-    }
-  }
-  std::string messages;
-};
 
 vtkNew<vtkPoints> make_vtk_points(const std::vector<Eigen::Vector3d>& points) {
   vtkNew<vtkPoints> vtk_points;
@@ -129,71 +114,8 @@ vtkNew<vtkIntArray> make_int_cell_array(const std::string& name, const std::vect
   return array;
 }
 
-void write_polydata(const std::string& path, vtkPolyData* poly) {
-  vtkNew<vtkXMLPolyDataWriter> writer;
-  vtkNew<ErrorCollector> errors;
-  writer->AddObserver(vtkCommand::ErrorEvent, errors);
-  // The pipeline repeats a failure as a long generic message; the writer's
-  // own messages above say what went wrong, so this one is dropped.
-  vtkNew<ErrorCollector> pipeline_errors;
-  writer->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, pipeline_errors);
-  writer->SetFileName(path.c_str());
-  writer->SetInputData(poly);
-  writer->SetDataModeToAppended();
-  writer->EncodeAppendedDataOff();  // raw binary, not base64
-  writer->SetCompressorTypeToZLib();
-  writer->SetHeaderTypeToUInt64();  // large meshes: block sizes beyond 4 GiB
-  const int ok = writer->Write();
-  if (ok != 1 || writer->GetErrorCode() != 0 || !errors->messages.empty()) {
-    std::string message = "write_vtp: cannot write '" + path + "'";
-    if (!errors->messages.empty()) message += ": " + errors->messages;
-    throw std::runtime_error(message);
-  }
-}
-
 // ---------------------------------------------------------------------------
 // glTF
-
-/// Appends raw little-endian data to a glTF buffer, 4-byte aligned, and
-/// returns the offset where it starts.
-std::size_t append_bytes(std::vector<unsigned char>& data, const void* bytes, std::size_t size) {
-  while (data.size() % 4 != 0) data.push_back(0);
-  const std::size_t offset = data.size();
-  data.resize(offset + size);
-  if (size > 0) std::memcpy(data.data() + offset, bytes, size);
-  return offset;
-}
-
-/// Adds a buffer view over `values` and an accessor for it; returns the accessor index.
-template <typename T>
-int add_accessor(tinygltf::Model& model, const std::vector<T>& values, int components,
-                 int component_type, int accessor_type, int target, bool with_min_max) {
-  tinygltf::Buffer& buffer = model.buffers.front();
-  tinygltf::BufferView view;
-  view.buffer = 0;
-  view.byteOffset = append_bytes(buffer.data, values.data(), values.size() * sizeof(T));
-  view.byteLength = values.size() * sizeof(T);
-  view.target = target;
-  model.bufferViews.push_back(view);
-
-  tinygltf::Accessor accessor;
-  accessor.bufferView = static_cast<int>(model.bufferViews.size()) - 1;
-  accessor.byteOffset = 0;
-  accessor.componentType = component_type;
-  accessor.type = accessor_type;
-  accessor.count = values.size() / static_cast<std::size_t>(components);
-  if (with_min_max && !values.empty()) {
-    accessor.minValues.assign(components, std::numeric_limits<double>::infinity());
-    accessor.maxValues.assign(components, -std::numeric_limits<double>::infinity());
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      const auto c = i % static_cast<std::size_t>(components);
-      accessor.minValues[c] = std::min(accessor.minValues[c], static_cast<double>(values[i]));
-      accessor.maxValues[c] = std::max(accessor.maxValues[c], static_cast<double>(values[i]));
-    }
-  }
-  model.accessors.push_back(accessor);
-  return static_cast<int>(model.accessors.size()) - 1;
-}
 
 int add_material(tinygltf::Model& model, const std::string& name, double grey, double roughness) {
   tinygltf::Material material;

@@ -3,9 +3,8 @@
 // Like the writers in export.cpp, everything is validated before a file is
 // touched: std::invalid_argument names the function, the file and the
 // offending element; failures to write throw std::runtime_error naming the
-// path. The small VTK helpers of export.cpp live in its anonymous namespace,
-// so the few needed here have their own (equivalent) versions; those shared
-// with the textured renderer (textured_export.cpp) are in render_util.hpp.
+// path. Helpers shared with the other writers are in writer_util.hpp, those
+// shared with the textured renderer (textured_export.cpp) in render_util.hpp.
 #include "embed/io/polygon_export.hpp"
 
 #include "embed/io/export.hpp"  // label_color
@@ -168,28 +167,6 @@ void add_cell_array(vtkPolyData* poly, const std::string& name, const std::vecto
   poly->GetCellData()->AddArray(array);
 }
 
-void write_polydata_file(const std::string& path, vtkPolyData* poly) {
-  vtkNew<vtkXMLPolyDataWriter> writer;
-  vtkNew<ErrorMessages> errors;
-  writer->AddObserver(vtkCommand::ErrorEvent, errors);
-  // The executive repeats a failure as a generic message; the writer's own
-  // messages say what went wrong, so this one is swallowed.
-  vtkNew<ErrorMessages> pipeline_errors;
-  writer->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, pipeline_errors);
-  writer->SetFileName(path.c_str());
-  writer->SetInputData(poly);
-  writer->SetDataModeToAppended();
-  writer->EncodeAppendedDataOff();  // raw binary, not base64
-  writer->SetCompressorTypeToZLib();
-  writer->SetHeaderTypeToUInt64();
-  const int ok = writer->Write();
-  if (ok != 1 || writer->GetErrorCode() != 0 || !errors->text.empty()) {
-    std::string message = "write_vtp: cannot write '" + path + "'";
-    if (!errors->text.empty()) message += ": " + errors->text;
-    throw std::runtime_error(message);
-  }
-}
-
 unsigned char to_byte(float c) {
   return static_cast<unsigned char>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f));
 }
@@ -244,7 +221,7 @@ void write_vtp(const std::string& path, const PolygonSurface& surface) {
   for (const auto& [name, values] : surface.double_cell_data) {
     add_cell_array<vtkDoubleArray>(poly, name, values);
   }
-  write_polydata_file(path, poly);
+  writer_util::write_polydata(path, poly);
 }
 
 void write_obj(const std::string& path, const PolygonSurface& surface) {

@@ -9,6 +9,7 @@
 // end of polygon_export.cpp, after <X11/Xlib.h> (whose macros would clash
 // with VTK and Eigen names if this header included it).
 #include "embed/io/polygon_export.hpp"  // RenderOptions
+#include "writer_util.hpp"
 
 #include <vtkCamera.h>
 #include <vtkCommand.h>
@@ -97,26 +98,7 @@ private:
 // ---------------------------------------------------------------------------
 // VTK
 
-/// Collects the text of VTK ErrorEvents so it ends up in our exception rather
-/// than only on stderr. VTK formats them as
-/// "ERROR: In file, line N\nClass (0x...): text\n\n"; only "text" is kept.
-class ErrorMessages : public vtkCommand {
-public:
-  static ErrorMessages* New() { return new ErrorMessages; }
-  void Execute(vtkObject*, unsigned long, void* call_data) override {
-    if (call_data == nullptr) return;
-    std::istringstream lines(static_cast<const char*>(call_data));
-    std::string line;
-    while (std::getline(lines, line)) {
-      if (line.empty() || line.rfind("ERROR: In ", 0) == 0) continue;
-      const auto colon = line.find("): ");
-      if (colon != std::string::npos) line.erase(0, colon + 3);
-      if (!text.empty()) text += "; ";
-      text += line;
-    }
-  }
-  std::string text;
-};
+using writer_util::ErrorMessages;
 
 /// Points the renderer's camera along `view_direction` (finite, non-zero) at
 /// everything the renderer shows. For a renderer that is one viewport of a

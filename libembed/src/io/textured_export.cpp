@@ -45,6 +45,9 @@ namespace embed::io {
 
 namespace {
 
+using writer_util::add_accessor;
+using writer_util::add_buffer_view;
+
 using render_util::format_point;
 
 // ---------------------------------------------------------------------------
@@ -167,50 +170,6 @@ vtkSmartPointer<vtkImageData> to_vtk_image(const RgbImage& image) {
 
 // ---------------------------------------------------------------------------
 // glTF
-
-/// Appends raw little-endian data to a glTF buffer, 4-byte aligned, and
-/// returns the offset where it starts.
-std::size_t append_bytes(std::vector<unsigned char>& data, const void* bytes, std::size_t size) {
-  while (data.size() % 4 != 0) data.push_back(0);
-  const std::size_t offset = data.size();
-  data.resize(offset + size);
-  if (size > 0) std::memcpy(data.data() + offset, bytes, size);
-  return offset;
-}
-
-/// Adds a buffer view over `size` bytes; returns its index.
-int add_buffer_view(tinygltf::Model& model, const void* bytes, std::size_t size, int target) {
-  tinygltf::BufferView view;
-  view.buffer = 0;
-  view.byteOffset = append_bytes(model.buffers.front().data, bytes, size);
-  view.byteLength = size;
-  view.target = target;  // 0: none (the image's view must not have one)
-  model.bufferViews.push_back(view);
-  return static_cast<int>(model.bufferViews.size()) - 1;
-}
-
-/// Adds a buffer view over `values` and an accessor for it; returns the accessor index.
-template <typename T>
-int add_accessor(tinygltf::Model& model, const std::vector<T>& values, int components,
-                 int component_type, int accessor_type, int target, bool with_min_max) {
-  tinygltf::Accessor accessor;
-  accessor.bufferView = add_buffer_view(model, values.data(), values.size() * sizeof(T), target);
-  accessor.byteOffset = 0;
-  accessor.componentType = component_type;
-  accessor.type = accessor_type;
-  accessor.count = values.size() / static_cast<std::size_t>(components);
-  if (with_min_max) {
-    accessor.minValues.assign(components, std::numeric_limits<double>::infinity());
-    accessor.maxValues.assign(components, -std::numeric_limits<double>::infinity());
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      const auto c = i % static_cast<std::size_t>(components);
-      accessor.minValues[c] = std::min(accessor.minValues[c], static_cast<double>(values[i]));
-      accessor.maxValues[c] = std::max(accessor.maxValues[c], static_cast<double>(values[i]));
-    }
-  }
-  model.accessors.push_back(accessor);
-  return static_cast<int>(model.accessors.size()) - 1;
-}
 
 // ---------------------------------------------------------------------------
 // Rendering
