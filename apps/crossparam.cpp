@@ -3,6 +3,8 @@
 // model re-meshed with the other's connectivity, distortion, and with
 // --preview a checkerboard transferred from A to B.
 // Thin by design: parse, call libembed and libmap, write.
+#include "embedding_cli.hpp"
+
 #include "embed/errors.hpp"
 #include "embed/io/atomic_output.hpp"
 #include "embed/io/embedding_export.hpp"
@@ -28,7 +30,7 @@
 namespace {
 
 enum ExitCode { kOk = 0, kUsage = 1, kInvalidInput = 2, kInternal = 4 };
-using Json = nlohmann::ordered_json;
+using apps::Json;
 using Clock = std::chrono::steady_clock;
 
 const char* kDescription = R"(Map two models onto each other through one layout.
@@ -168,14 +170,8 @@ int main(int argc, char** argv) {
     if (!quiet) std::cerr << "[crossparam] " << what << " (" << seconds_since(t_start) << " s)\n";
   };
 
-  std::unique_ptr<embed::io::AtomicOutputDir> out;
-  try {
-    if (out_dir.empty()) throw std::runtime_error("empty path");
-    out = std::make_unique<embed::io::AtomicOutputDir>(out_dir);
-  } catch (const std::exception& e) {
-    std::cerr << "error: cannot write to --out '" << out_dir << "': " << e.what() << '\n';
-    return kUsage;
-  }
+  const auto out = apps::open_output(out_dir);
+  if (!out) return kUsage;
 
   try {
     Model a, b;

@@ -95,16 +95,8 @@ int main(int argc, char** argv) {
   const std::string& algo_name = cli.algorithm_name();
   const bool quiet = cli.quiet();
 
-  // The output location is checked before any work; the staging directory
-  // disappears again if the run fails.
-  std::unique_ptr<embed::io::AtomicOutputDir> out;
-  try {
-    if (out_dir.empty()) throw std::runtime_error("empty path");
-    out = std::make_unique<embed::io::AtomicOutputDir>(out_dir);
-  } catch (const std::exception& e) {
-    std::cerr << "error: cannot write to --out '" << out_dir << "': " << e.what() << '\n';
-    return kUsage;
-  }
+  const auto out = apps::open_output(out_dir);
+  if (!out) return kUsage;
 
   try {
     const embed::Problem problem = embed::load_problem(options);

@@ -2,6 +2,7 @@
 // Command-line options shared by the tools that embed a layout (`embed`,
 // `quadmesh`): inputs, landmarks, orientation, algorithm and
 // branch-and-bound settings, the progress line and the report sections.
+#include "embed/io/atomic_output.hpp"
 #include "embed/problem.hpp"
 #include "embed/run.hpp"
 #include "embed/smoothing.hpp"
@@ -12,6 +13,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <memory>
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
@@ -129,6 +131,18 @@ private:
   std::string priority_ = "conflicts-lb", lower_bound_ = "candidates";
   bool no_greedy_init_ = false, no_hashing_ = false, no_delay_ = false;
 };
+
+/// The output directory, staged before any work so that a bad --out fails
+/// at once; null (after an error line) if it cannot be created.
+inline std::unique_ptr<embed::io::AtomicOutputDir> open_output(const std::string& out_dir) {
+  try {
+    if (out_dir.empty()) throw std::runtime_error("empty path");
+    return std::make_unique<embed::io::AtomicOutputDir>(out_dir);
+  } catch (const std::exception& e) {
+    std::cerr << "error: cannot write to --out '" << out_dir << "': " << e.what() << '\n';
+    return nullptr;
+  }
+}
 
 inline Json finite_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 

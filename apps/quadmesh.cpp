@@ -151,14 +151,8 @@ int main(int argc, char** argv) {
     if (!quiet) std::cerr << "[quadmesh] " << what << " (" << seconds << " s)\n";
   };
 
-  std::unique_ptr<embed::io::AtomicOutputDir> out;
-  try {
-    if (out_dir.empty()) throw std::runtime_error("empty path");
-    out = std::make_unique<embed::io::AtomicOutputDir>(out_dir);
-  } catch (const std::exception& e) {
-    std::cerr << "error: cannot write to --out '" << out_dir << "': " << e.what() << '\n';
-    return kUsage;
-  }
+  const auto out = apps::open_output(out_dir);
+  if (!out) return kUsage;
 
   try {
     const embed::Problem problem = embed::load_problem(options);

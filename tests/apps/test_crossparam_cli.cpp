@@ -8,8 +8,6 @@
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
-#include <sys/wait.h>
-
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -20,19 +18,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct RunResult {
-  int exit_code;
-  std::string output;
-};
-
-RunResult run(const std::string& args, const TempDir& dir) {
-  const std::string log = dir.file("log.txt");
-  const int status =
-      std::system(("env -u DISPLAY " + std::string(CROSSPARAM_EXE) + " " + args + " > " + log + " 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+CommandResult run(const std::string& args, const TempDir& dir) {
+  return run_command("env -u DISPLAY " + std::string(CROSSPARAM_EXE) + " " + args, dir);
 }
 
 nlohmann::json read_report(const std::string& out) {

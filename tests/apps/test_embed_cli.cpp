@@ -9,8 +9,6 @@
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
-#include <sys/wait.h>
-
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -21,18 +19,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct RunResult {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-RunResult run(const std::string& args, const TempDir& dir) {
-  const std::string log = dir.file("log.txt");
-  const int status = std::system((std::string(EMBED_EXE) + " " + args + " > " + log + " 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+CommandResult run(const std::string& args, const TempDir& dir) {
+  return run_command(std::string(EMBED_EXE) + " " + args, dir);
 }
 
 const std::string kExample = std::string(LE_SOURCE_DIR) + "/examples/fish/";

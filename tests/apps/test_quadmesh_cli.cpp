@@ -6,8 +6,6 @@
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
-#include <sys/wait.h>
-
 #include <cstdlib>
 #include <fstream>
 #include <set>
@@ -19,20 +17,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct RunResult {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-RunResult run(const std::string& args, const TempDir& dir) {
-  const std::string log = dir.file("log.txt");
-  // No display: the PNG is skipped with a notice (rendering has its own test under xvfb).
-  const int status =
-      std::system(("env -u DISPLAY " + std::string(QUADMESH_EXE) + " " + args + " > " + log + " 2>&1").c_str());
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+// No display: the PNG is skipped with a notice (rendering has its own test under xvfb).
+CommandResult run(const std::string& args, const TempDir& dir) {
+  return run_command("env -u DISPLAY " + std::string(QUADMESH_EXE) + " " + args, dir);
 }
 
 const std::string kExample = std::string(LE_SOURCE_DIR) + "/examples/fish/";

@@ -2,9 +2,13 @@
 // Small helpers shared by the tests: temporary files and soups on disk.
 #include "embed/polygon_soup.hpp"
 
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -39,6 +43,20 @@ inline std::string write_obj(const std::string& path, const PolygonSoup& soup) {
     out << '\n';
   }
   return path;
+}
+
+/// Exit code and combined stdout/stderr of a shell command line.
+struct CommandResult {
+  int exit_code;
+  std::string output;
+};
+inline CommandResult run_command(const std::string& command_line, const TempDir& dir) {
+  const std::string log = dir.file("log.txt");
+  const int status = std::system((command_line + " > " + log + " 2>&1").c_str());
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
 }
 
 inline std::string write_text(const std::string& path, const std::string& text) {
