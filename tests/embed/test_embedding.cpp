@@ -116,12 +116,7 @@ TEST_CASE("embed_greedy: tetrahedron on a sphere at the layout's own positions",
 
 TEST_CASE("embed_greedy: disk layout on a disk mesh", "[embed]") {
   // 2x2 quads over a 12x12 grid, landmarks on the grid lines.
-  PolygonSoup layout_soup;
-  for (int j = 0; j < 3; ++j)
-    for (int i = 0; i < 3; ++i) layout_soup.points.emplace_back(2 + 4 * i, 2 + 4 * j, 0);
-  auto id = [](int i, int j) { return j * 3 + i; };
-  for (int j = 0; j < 2; ++j)
-    for (int i = 0; i < 2; ++i) layout_soup.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+  const PolygonSoup layout_soup = grid_disk_layout();
   const PolygonSoup grid = shapes::grid_disk(12, 12);
   REQUIRE(validate_layout(layout_soup).euler_characteristic() == validate_target(grid).euler_characteristic());
   const LayoutMesh layout = make_layout_mesh(layout_soup);

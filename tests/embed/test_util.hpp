@@ -64,6 +64,18 @@ inline std::string write_text(const std::string& path, const std::string& text) 
   return path;
 }
 
+/// A disk layout of 2 x 2 quads with corners at (2 + 4i, 2 + 4j), for
+/// shapes::grid_disk(12, 12): every layout edge is a run of 4 grid edges.
+inline PolygonSoup grid_disk_layout() {
+  PolygonSoup layout;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) layout.points.emplace_back(2 + 4 * i, 2 + 4 * j, 0);
+  auto id = [](int i, int j) { return j * 3 + i; };
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 2; ++i) layout.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+  return layout;
+}
+
 /// Path of a file in ../shared/data, or "" when that folder is not there.
 inline std::string shared_data(const std::string& relative) {
   const std::filesystem::path p = std::filesystem::path(LE_SHARED_DATA) / relative;

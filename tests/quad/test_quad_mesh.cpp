@@ -276,12 +276,7 @@ TEST_CASE("make_quad_mesh: valence-2 vertices are not corners", "[quad]") {
 }
 
 TEST_CASE("make_quad_mesh: disk layout on a disk mesh is the grid itself", "[quad]") {
-  PolygonSoup layout_soup;
-  for (int j = 0; j < 3; ++j)
-    for (int i = 0; i < 3; ++i) layout_soup.points.emplace_back(2 + 4 * i, 2 + 4 * j, 0);
-  auto id = [](int i, int j) { return j * 3 + i; };
-  for (int j = 0; j < 2; ++j)
-    for (int i = 0; i < 2; ++i) layout_soup.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+  const PolygonSoup layout_soup = grid_disk_layout();
   const PolygonSoup grid = shapes::grid_disk(12, 12);
   const Embedded e = embed_greedy_on(grid, layout_soup, GreedyAlgorithm::ShortestFirst);
   quad::QuadMeshOptions options;
@@ -385,12 +380,7 @@ TEST_CASE("smooth_paths: paths stay valid and homotopic, patches stay disks", "[
 TEST_CASE("smooth_paths: a straight layout on a flat grid stays straight", "[quad][smooth]") {
   // The disk layout of 2 x 2 quads on a grid: the two interior edges are
   // straight already; re-tracing the middle of symmetric patches keeps them.
-  PolygonSoup layout_soup;
-  for (int j = 0; j < 3; ++j)
-    for (int i = 0; i < 3; ++i) layout_soup.points.emplace_back(2 + 4 * i, 2 + 4 * j, 0);
-  auto id = [](int i, int j) { return j * 3 + i; };
-  for (int j = 0; j < 2; ++j)
-    for (int i = 0; i < 2; ++i) layout_soup.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+  const PolygonSoup layout_soup = grid_disk_layout();
   const PolygonSoup grid = shapes::grid_disk(12, 12);
   Embedded e = embed_greedy_on(grid, layout_soup, GreedyAlgorithm::ShortestFirst);
   const SmoothingResult r = smooth_paths(e.network);
