@@ -39,6 +39,8 @@ namespace embed::io {
 namespace {
 
 using writer_util::add_accessor;
+using writer_util::make_cell_array;
+using writer_util::make_vtk_points;
 using writer_util::write_polydata;
 
 // ---------------------------------------------------------------------------
@@ -92,16 +94,6 @@ void check_polylines(const char* writer, const std::string& path, const LabeledP
 // ---------------------------------------------------------------------------
 // VTK
 
-
-vtkNew<vtkPoints> make_vtk_points(const std::vector<Eigen::Vector3d>& points) {
-  vtkNew<vtkPoints> vtk_points;
-  vtk_points->SetDataTypeToDouble();  // keep full precision
-  vtk_points->SetNumberOfPoints(static_cast<vtkIdType>(points.size()));
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    vtk_points->SetPoint(static_cast<vtkIdType>(i), points[i].x(), points[i].y(), points[i].z());
-  }
-  return vtk_points;
-}
 
 vtkNew<vtkIntArray> make_int_cell_array(const std::string& name, const std::vector<int>& values) {
   vtkNew<vtkIntArray> array;
@@ -194,14 +186,7 @@ void write_vtp(const std::string& path, const LabeledSurface& surface, const std
   vtkNew<vtkPolyData> poly;
   poly->SetPoints(make_vtk_points(surface.points));
 
-  vtkNew<vtkCellArray> triangles;
-  triangles->AllocateExact(static_cast<vtkIdType>(surface.triangles.size()),
-                           static_cast<vtkIdType>(3 * surface.triangles.size()));
-  for (const auto& t : surface.triangles) {
-    const vtkIdType ids[3] = {t[0], t[1], t[2]};
-    triangles->InsertNextCell(3, ids);
-  }
-  poly->SetPolys(triangles);
+  poly->SetPolys(make_cell_array(surface.triangles));
 
   if (!surface.face_labels.empty()) {
     poly->GetCellData()->AddArray(make_int_cell_array(label_name, surface.face_labels));
@@ -215,19 +200,9 @@ void write_vtp(const std::string& path, const LabeledPolylines& lines, const std
   vtkNew<vtkPolyData> poly;
   poly->SetPoints(make_vtk_points(lines.points));
 
-  std::size_t connectivity = 0;
-  for (const auto& line : lines.lines) connectivity += line.size();
-  vtkNew<vtkCellArray> cells;
-  cells->AllocateExact(static_cast<vtkIdType>(lines.lines.size()),
-                       static_cast<vtkIdType>(connectivity));
-  std::vector<vtkIdType> ids;
-  for (const auto& line : lines.lines) {
-    ids.assign(line.begin(), line.end());
-    cells->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
-  }
   // Each line is one cell of the Lines array, i.e. a polyline (VTK reports
   // a two-point one as VTK_LINE, which is the same thing).
-  poly->SetLines(cells);
+  poly->SetLines(make_cell_array(lines.lines));
 
   if (!lines.line_ids.empty()) {
     poly->GetCellData()->AddArray(make_int_cell_array(id_name, lines.line_ids));

@@ -131,27 +131,9 @@ void check_render_input(const std::string& path, const std::vector<RenderLayer>&
 
 /// Points (as doubles) and polygon cells; no cell data.
 vtkSmartPointer<vtkPolyData> make_polygon_polydata(const PolygonSurface& s) {
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(static_cast<vtkIdType>(s.points.size()));
-  for (std::size_t i = 0; i < s.points.size(); ++i) {
-    points->SetPoint(static_cast<vtkIdType>(i), s.points[i].x(), s.points[i].y(), s.points[i].z());
-  }
-
-  std::size_t connectivity = 0;
-  for (const auto& polygon : s.polygons) connectivity += polygon.size();
-  vtkNew<vtkCellArray> cells;
-  cells->AllocateExact(static_cast<vtkIdType>(s.polygons.size()),
-                       static_cast<vtkIdType>(connectivity));
-  std::vector<vtkIdType> ids;
-  for (const auto& polygon : s.polygons) {
-    ids.assign(polygon.begin(), polygon.end());
-    cells->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
-  }
-
   auto poly = vtkSmartPointer<vtkPolyData>::New();
-  poly->SetPoints(points);
-  poly->SetPolys(cells);
+  poly->SetPoints(writer_util::make_vtk_points(s.points));
+  poly->SetPolys(writer_util::make_cell_array(s.polygons));
   return poly;
 }
 

@@ -198,17 +198,9 @@ vtkSmartPointer<vtkActor> make_textured_actor(const TexturedSurface& s, vtkTextu
     point_normals->SetTypedTuple(i, normals[i].cast<float>().eval().data());
   }
 
-  vtkNew<vtkCellArray> cells;
-  cells->AllocateExact(static_cast<vtkIdType>(s.triangles.size()),
-                       static_cast<vtkIdType>(3 * s.triangles.size()));
-  for (const auto& t : s.triangles) {
-    const vtkIdType ids[3] = {t[0], t[1], t[2]};
-    cells->InsertNextCell(3, ids);
-  }
-
   vtkNew<vtkPolyData> poly;
   poly->SetPoints(points);
-  poly->SetPolys(cells);
+  poly->SetPolys(writer_util::make_cell_array(s.triangles));
   poly->GetPointData()->SetTCoords(tcoords);
   poly->GetPointData()->SetNormals(point_normals);
 

@@ -4,10 +4,14 @@
 // written, and glTF buffer views and accessors. Not installed.
 #include <tiny_gltf.h>  // declarations only; the implementation is in libtinygltf.so
 
+#include <Eigen/Core>
+#include <vtkCellArray.h>
 #include <vtkCommand.h>
 #include <vtkExecutive.h>
 #include <vtkNew.h>
+#include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
 #include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
@@ -41,6 +45,32 @@ public:
   }
   std::string text;
 };
+
+/// VTK points, stored as doubles to keep full precision.
+inline vtkSmartPointer<vtkPoints> make_vtk_points(const std::vector<Eigen::Vector3d>& points) {
+  auto vtk_points = vtkSmartPointer<vtkPoints>::New();
+  vtk_points->SetDataTypeToDouble();
+  vtk_points->SetNumberOfPoints(static_cast<vtkIdType>(points.size()));
+  for (std::size_t i = 0; i < points.size(); ++i)
+    vtk_points->SetPoint(static_cast<vtkIdType>(i), points[i].x(), points[i].y(), points[i].z());
+  return vtk_points;
+}
+
+/// One VTK cell per entry of `cells` (any range of point-index ranges:
+/// triangles as std::array<int, 3>, polygons or polylines as std::vector<int>).
+template <typename Cells>
+vtkSmartPointer<vtkCellArray> make_cell_array(const Cells& cells) {
+  std::size_t connectivity = 0;
+  for (const auto& c : cells) connectivity += c.size();
+  auto array = vtkSmartPointer<vtkCellArray>::New();
+  array->AllocateExact(static_cast<vtkIdType>(cells.size()), static_cast<vtkIdType>(connectivity));
+  std::vector<vtkIdType> ids;
+  for (const auto& c : cells) {
+    ids.assign(c.begin(), c.end());
+    array->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
+  }
+  return array;
+}
 
 /// Writes binary appended, zlib-compressed VTK XML PolyData.
 /// @throw std::runtime_error naming the path (and VTK's reason).
