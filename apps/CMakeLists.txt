@@ -13,3 +13,7 @@ target_link_libraries(quadmesh PRIVATE embed::embed embed::io quad::quad CLI11::
 add_executable(crossparam crossparam.cpp)
 set_target_properties(crossparam PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(crossparam PRIVATE embed::embed embed::io map::map CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(make_layout make_layout.cpp)
+set_target_properties(make_layout PROPERTIES OUTPUT_NAME make-layout RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(make_layout PRIVATE embed::embed embed::io CLI11::CLI11)

@@ -1,6 +1,7 @@
 #include "embed/landmarks.hpp"
 
 #include "embed/errors.hpp"
+#include "embed/polygon_soup.hpp"
 #include "embed/refinable_mesh.hpp"
 #include "text.hpp"
 
@@ -14,6 +15,9 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -61,10 +65,25 @@ std::vector<int> read_landmark_file(const std::string& path, int num_layout_vert
            std::to_string(num_target_vertices) + " vertices)");
     ids.push_back(static_cast<int>(id));
   }
-  if (static_cast<int>(ids.size()) != num_layout_vertices)
+  if (num_layout_vertices >= 0 && static_cast<int>(ids.size()) != num_layout_vertices)
     throw InputError(path + ": has " + std::to_string(ids.size()) + " landmarks but the layout has " +
                      std::to_string(num_layout_vertices) + " vertices");
+  if (ids.empty()) throw InputError(path + ": contains no landmarks");
   return ids;
+}
+
+void check_landmarks(const std::vector<int>& landmarks, const RefinableMesh& target, const std::string& source) {
+  std::vector<int> owner(target.num_vertices(), -1);
+  for (int i = 0; i < static_cast<int>(landmarks.size()); ++i) {
+    const int t_v = landmarks[i];
+    if (owner[t_v] >= 0)
+      throw InputError(source + ": landmarks " + std::to_string(owner[t_v]) + " and " + std::to_string(i) +
+                       " both sit on target vertex " + std::to_string(t_v));
+    owner[t_v] = i;
+    if (target.is_boundary_vertex(t_v))
+      throw InputError(source + ": landmark " + std::to_string(i) + " (target vertex " + std::to_string(t_v) +
+                       ") lies on the target boundary; landmarks must be interior");
+  }
 }
 
 namespace {
@@ -121,6 +140,23 @@ SnappedLandmarks snap_landmarks(const std::vector<Eigen::Vector3d>& layout_point
     result.distances.push_back((target.position(chosen) - q).norm());
   }
   return result;
+}
+
+std::vector<int> read_landmarks(const std::string& path, const RefinableMesh& target) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::vector<int> landmarks;
+  if (extension == ".obj" || extension == ".off" || extension == ".ply" || extension == ".stl") {
+    const PolygonSoup soup = read_polygon_soup(path);
+    if (static_cast<int>(soup.points.size()) > target.num_vertices())
+      throw InputError(path + ": has " + std::to_string(soup.points.size()) + " vertices, more than the target's " +
+                       std::to_string(target.num_vertices()));
+    landmarks = snap_landmarks(soup.points, target).target_vertices;
+  } else {
+    landmarks = read_landmark_file(path, -1, target.num_vertices());
+  }
+  check_landmarks(landmarks, target, path);
+  return landmarks;
 }
 
 std::vector<Eigen::Vector3d> fit_to_target(std::vector<Eigen::Vector3d> points, const RefinableMesh& target) {

@@ -82,19 +82,7 @@ Problem load_problem(const ProblemOptions& options) {
   if (!options.landmarks_path.empty()) {
     problem.landmarks = read_landmark_file(options.landmarks_path, num_layout_vertices,
                                            problem.target.num_vertices());
-    std::vector<int> owner(problem.target.num_vertices(), -1);
-    for (int l_v = 0; l_v < num_layout_vertices; ++l_v) {
-      const int t_v = problem.landmarks[l_v];
-      if (owner[t_v] >= 0)
-        throw InputError(options.landmarks_path + ": layout vertices " + std::to_string(owner[t_v]) +
-                         " and " + std::to_string(l_v) + " both sit on target vertex " +
-                         std::to_string(t_v));
-      owner[t_v] = l_v;
-      if (problem.target.is_boundary_vertex(t_v))
-        throw InputError(options.landmarks_path + ": landmark of layout vertex " + std::to_string(l_v) +
-                         " (target vertex " + std::to_string(t_v) +
-                         ") lies on the target boundary; landmarks must be interior");
-    }
+    check_landmarks(problem.landmarks, problem.target, options.landmarks_path);
   } else {
     const Box target_box = bounding_box(problem.target_soup.points);
     std::vector<Eigen::Vector3d> layout_points = problem.layout_soup.points;

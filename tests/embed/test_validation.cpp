@@ -214,7 +214,7 @@ TEST_CASE("load_problem: refuses bad landmark files", "[validation]") {
   SECTION("duplicate") {
     const auto path = write_text(dir.file("dup.txt"), "1\n5\n5\n9\n");
     REQUIRE_THROWS_WITH(load_problem(files.options(path)),
-                        Contains("layout vertices 1 and 2 both sit on target vertex 5"));
+                        Contains("landmarks 1 and 2 both sit on target vertex 5"));
   }
   SECTION("out of range") {
     const auto path = write_text(dir.file("range.txt"), "1\n2\n3\n100000\n");

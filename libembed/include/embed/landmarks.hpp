@@ -11,10 +11,21 @@ class RefinableMesh;
 /// Reads a landmark file: line i gives the 0-based target vertex of layout
 /// vertex i, as `id`, `id x y z` (SHREC/BIM .vts) or `lk id` (.pinned).
 /// Blank lines and lines starting with '#' are skipped.
+/// @param num_layout_vertices  the count required; negative accepts any count.
 /// @throw InputError naming file and line for malformed lines, a count
 ///        different from `num_layout_vertices`, or an index out of range.
 std::vector<int> read_landmark_file(const std::string& path, int num_layout_vertices,
                                     int num_target_vertices);
+
+/// Refuses a target vertex used by two landmarks and landmarks on the
+/// target boundary. @throw InputError starting with `source` (the file).
+void check_landmarks(const std::vector<int>& landmarks, const RefinableMesh& target, const std::string& source);
+
+/// Landmarks from a file of vertex ids (read_landmark_file, any count) or,
+/// for a mesh file (.obj .off .ply .stl), from its vertex positions snapped
+/// to the nearest distinct interior target vertices; then check_landmarks.
+/// @throw InputError naming the file
+std::vector<int> read_landmarks(const std::string& path, const RefinableMesh& target);
 
 struct SnappedLandmarks {
   std::vector<int> target_vertices;
