@@ -17,3 +17,13 @@ target_link_libraries(crossparam PRIVATE embed::embed embed::io map::map CLI11::
 add_executable(make_layout make_layout.cpp)
 set_target_properties(make_layout PROPERTIES OUTPUT_NAME make-layout RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(make_layout PRIVATE embed::embed embed::io CLI11::CLI11)
+
+add_executable(embed_collection embed_collection.cpp)
+set_target_properties(embed_collection PROPERTIES OUTPUT_NAME embed-collection RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(embed_collection PRIVATE embed::embed embed::io CLI11::CLI11)
+# The collection runs `embed` per model from its own directory.
+add_dependencies(embed_collection embed_app)
+
+add_executable(make_collection make_collection.cpp)
+set_target_properties(make_collection PROPERTIES OUTPUT_NAME make-collection RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(make_collection PRIVATE embed::embed embed::io CLI11::CLI11)

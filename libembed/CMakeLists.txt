@@ -36,8 +36,9 @@ add_library(embed_io
   src/io/bounds_plot.cpp
   src/io/polygon_export.cpp
   src/io/textured_export.cpp
+  src/io/collection.cpp
 )
 add_library(embed::io ALIAS embed_io)
 target_include_directories(embed_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(embed_io PUBLIC embed::embed PRIVATE TinyGLTF::TinyGLTF ${VTK_LIBRARIES} X11::X11)
+target_link_libraries(embed_io PUBLIC embed::embed PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ${VTK_LIBRARIES} X11::X11)
 vtk_module_autoinit(TARGETS embed_io MODULES ${VTK_LIBRARIES})

@@ -9,6 +9,7 @@ packages=(
   libopenmesh-dev libeigen3-dev libvtk9-dev libtinygltf-dev
   catch2 nlohmann-json3-dev libcli11-dev
   xvfb xauth
+  snakemake
 )
 
 missing=()

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <Eigen/Geometry>
 #include <map>
 #include <random>
 #include <set>
@@ -97,6 +98,62 @@ std::vector<int> random_vertices(int count, int num_vertices, std::uint64_t seed
   while (static_cast<int>(out.size()) < count) {
     const int v = pick(rng);
     if (used.insert(v).second) out.push_back(v);
+  }
+  return out;
+}
+
+namespace {
+
+/// Uniform in [0, 1) from the generator's raw bits, the same on every
+/// platform (std::uniform_real_distribution is implementation-defined).
+double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+}  // namespace
+
+PolygonSoup smooth_deformation(const PolygonSoup& soup, std::uint64_t seed, double strength) {
+  std::mt19937_64 rng(seed);
+  Eigen::AlignedBox3d box;
+  for (const auto& p : soup.points) box.extend(p);
+  const double diagonal = box.diagonal().norm();
+  const Eigen::Vector3d centre = box.center();
+
+  // Rotation from a random unit quaternion (uniform by normalising four
+  // coordinates drawn in the unit ball), then axis scaling.
+  Eigen::Vector4d q;
+  do {
+    for (int i = 0; i < 4; ++i) q[i] = 2 * uniform01(rng) - 1;
+  } while (q.squaredNorm() > 1 || q.squaredNorm() < 1e-6);
+  const Eigen::Matrix3d rotation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  Eigen::Vector3d scale;
+  for (int i = 0; i < 3; ++i) scale[i] = 1 + 0.3 * strength * (2 * uniform01(rng) - 1);
+  const Eigen::Matrix3d linear = rotation.transpose() * scale.asDiagonal() * rotation;
+
+  struct Bump {
+    Eigen::Vector3d centre, displacement;
+    double sigma;
+  };
+  // |grad| of d exp(-r^2 / 2 sigma^2) peaks at |d| / sigma * e^(-1/2). With
+  // each bump's peak at most 0.15 the bumps' gradient stays below 0.6, less
+  // than the linear part's smallest factor 0.7: then p -> L p + B(p) is a
+  // diffeomorphism (L^-1 (y - B(p)) is a contraction in p).
+  std::vector<Bump> bumps(4);
+  for (auto& b : bumps) {
+    b.centre = soup.points[static_cast<std::size_t>(uniform01(rng) * soup.points.size())];
+    b.sigma = (0.2 + 0.2 * uniform01(rng)) * diagonal;
+    Eigen::Vector3d direction;
+    do {
+      for (int i = 0; i < 3; ++i) direction[i] = 2 * uniform01(rng) - 1;
+    } while (direction.squaredNorm() > 1 || direction.squaredNorm() < 1e-6);
+    const double max_length = 0.15 * b.sigma / std::exp(-0.5);
+    b.displacement = direction.normalized() * strength * max_length * (0.5 + 0.5 * uniform01(rng));
+  }
+  PolygonSoup out = soup;
+  out.source = soup.source + " deformed (seed " + std::to_string(seed) + ")";
+  for (auto& p : out.points) {
+    Eigen::Vector3d moved = centre + linear * (p - centre);
+    for (const auto& b : bumps)
+      moved += b.displacement * std::exp(-(p - b.centre).squaredNorm() / (2 * b.sigma * b.sigma));
+    p = moved;
   }
   return out;
 }

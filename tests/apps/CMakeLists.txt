@@ -49,3 +49,26 @@ target_compile_definitions(test_crossparam_cli PRIVATE
   CROSSPARAM_EXE="$<TARGET_FILE:crossparam>")
 add_dependencies(test_crossparam_cli crossparam)
 catch_discover_tests(test_crossparam_cli)
+
+add_executable(test_collection_cli test_collection_cli.cpp)
+target_link_libraries(test_collection_cli PRIVATE test_main embed::embed nlohmann_json::nlohmann_json)
+target_include_directories(test_collection_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../embed)
+target_compile_definitions(test_collection_cli PRIVATE
+  LE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LE_SHARED_DATA="${LE_SHARED_DATA}"
+  EMBED_EXE="$<TARGET_FILE:embed_app>"
+  MAKE_LAYOUT_EXE="$<TARGET_FILE:make_layout>"
+  MAKE_COLLECTION_EXE="$<TARGET_FILE:make_collection>"
+  EMBED_COLLECTION_EXE="$<TARGET_FILE:embed_collection>")
+add_dependencies(test_collection_cli embed_app make_layout make_collection embed_collection)
+catch_discover_tests(test_collection_cli)
+
+# The Snakemake workflow (Debian package snakemake, installed by scripts/install-deps.sh).
+find_program(SNAKEMAKE_EXECUTABLE snakemake)
+if(SNAKEMAKE_EXECUTABLE)
+  add_test(NAME "embed-collection: the Snakemake workflow runs a small collection"
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/snakemake_workflow.sh ${SNAKEMAKE_EXECUTABLE}
+                   $<TARGET_FILE_DIR:embed_collection> ${PROJECT_SOURCE_DIR})
+else()
+  message(STATUS "snakemake not found; the workflow test is not registered (scripts/install-deps.sh installs it)")
+endif()

@@ -25,4 +25,13 @@ PolygonSoup grid_disk(int nx, int ny);
 /// `count` distinct vertex indices in [0, num_vertices), from a seeded generator.
 std::vector<int> random_vertices(int count, int num_vertices, std::uint64_t seed);
 
+/// The soup moved by a random smooth deformation of space (seeded,
+/// reproducible across platforms): a random rotation and anisotropic scaling
+/// (axis factors in [1 - 0.3 strength, 1 + 0.3 strength]) followed by four
+/// Gaussian bumps of width 0.2-0.4 times the bounding-box diagonal. For
+/// strength <= 1 the bumps' displacement gradient stays below the scaling's
+/// smallest factor, so the map is a diffeomorphism of space: the surface
+/// stays embedded and keeps its orientation. Connectivity and vertex order are kept (landmarks carry over).
+PolygonSoup smooth_deformation(const PolygonSoup& soup, std::uint64_t seed, double strength = 1.0);
+
 }  // namespace embed::shapes

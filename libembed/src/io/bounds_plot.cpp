@@ -43,6 +43,11 @@ public:
         for (int dy = -(width / 2); dy <= width / 2; ++dy) pixel(x + dx, y + dy, c);
     }
   }
+  void disc(int x, int y_top, int radius, const Color& c) {
+    for (int dy = -radius; dy <= radius; ++dy)
+      for (int dx = -radius; dx <= radius; ++dx)
+        if (dx * dx + dy * dy <= radius * radius) pixel(x + dx, y_top + dy, c);
+  }
   /// Text with its left edge at x (or centred / right-aligned) and its top at y.
   void text(const std::string& s, int x, int y_top, int size, char align = 'l') {
     vtkNew<vtkTextProperty> prop;
@@ -88,19 +93,25 @@ std::string format(double v) {
   return buf;
 }
 
+/// The finite values' range with 5% margins (a unit range around a single value).
+std::pair<double, double> padded_range(const std::vector<double>& values) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (double y : values)
+    if (std::isfinite(y)) lo = std::min(lo, y), hi = std::max(hi, y);
+  if (!(lo <= hi)) lo = 0, hi = 1;
+  if (hi - lo < 1e-9 * std::max(1.0, std::abs(hi))) lo -= 0.5, hi += 0.5;
+  const double pad = 0.05 * (hi - lo);
+  return {lo - pad, hi + pad};
+}
+
 }  // namespace
 
 void write_step_plot(const std::string& path, const StepPlot& plot) {
   Canvas canvas;
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  std::vector<double> ys;
   for (const auto& series : plot.series)
-    for (const auto& [x, y] : series.points)
-      if (std::isfinite(y)) lo = std::min(lo, y), hi = std::max(hi, y);
-  if (!(lo <= hi)) lo = 0, hi = 1;
-  if (hi - lo < 1e-9 * std::max(1.0, std::abs(hi))) lo -= 0.5, hi += 0.5;
-  const double pad = 0.05 * (hi - lo);
-  lo -= pad;
-  hi += pad;
+    for (const auto& point : series.points) ys.push_back(point.second);
+  const auto [lo, hi] = padded_range(ys);
   const double x_max = std::max(plot.x_max, 1e-3);
   const int plot_w = kWidth - kLeft - kRight, plot_h = kHeight - kTop - kBottom;
   auto X = [&](double t) { return kLeft + static_cast<int>(std::lround(plot_w * std::clamp(t / x_max, 0.0, 1.0))); };
@@ -139,6 +150,57 @@ void write_step_plot(const std::string& path, const StepPlot& plot) {
     const int ly = kTop + 14 + 20 * static_cast<int>(k);
     canvas.line(kLeft + plot_w - 200, ly, kLeft + plot_w - 170, ly, c, 2);
     canvas.text(plot.series[k].name, kLeft + plot_w - 162, ly - 8, 12);
+  }
+  canvas.save(path);
+}
+
+void write_column_plot(const std::string& path, const ColumnPlot& plot) {
+  Canvas canvas;
+  std::vector<double> ys;
+  for (const auto& series : plot.series) ys.insert(ys.end(), series.values.begin(), series.values.end());
+  const auto [lo, hi] = padded_range(ys);
+  // The legend gets its own margin on the right: columns fill the plot.
+  const int legend_w = 200;
+  const int plot_w = kWidth - kLeft - kRight - legend_w, plot_h = kHeight - kTop - kBottom;
+  const int n = std::max<int>(1, static_cast<int>(plot.categories.size()));
+  auto X = [&](int i) { return kLeft + static_cast<int>(std::lround(plot_w * (i + 0.5) / n)); };
+  auto Y = [&](double v) { return kTop + static_cast<int>(std::lround(plot_h * (hi - std::clamp(v, lo, hi)) / (hi - lo))); };
+
+  const Color axis = {60, 60, 60}, grid = {225, 225, 225};
+  // Fig. 10's colours: greedy orders warm, branch-and-bound blue, its lower bound light blue.
+  const Color palette[] = {{230, 190, 30}, {235, 120, 20}, {200, 30, 30}, {120, 120, 120}, {30, 80, 200}, {120, 180, 240}};
+  for (int k = 0; k <= 5; ++k) {
+    const double v = lo + (hi - lo) * k / 5;
+    canvas.line(kLeft, Y(v), kLeft + plot_w, Y(v), grid);
+    canvas.text(format(v), kLeft - 8, Y(v) - 8, 12, 'r');
+  }
+  // Label every column while they fit, else every k-th by its number.
+  const int label_every = std::max(1, n / 25);
+  for (int i = 0; i < static_cast<int>(plot.categories.size()); ++i) {
+    canvas.line(X(i), kTop, X(i), kTop + plot_h, grid);
+    if (i % label_every) continue;
+    const std::string label = n <= 12 ? plot.categories[i] : std::to_string(i + 1);
+    canvas.text(label, X(i), kTop + plot_h + 6 + (n <= 12 ? 0 : 14 * ((i / label_every) % 2)), 11, 'c');
+  }
+  canvas.line(kLeft, kTop, kLeft, kTop + plot_h, axis);
+  canvas.line(kLeft, kTop + plot_h, kLeft + plot_w, kTop + plot_h, axis);
+  canvas.text(n <= 12 ? "model" : "model (number in summary order)", kLeft + plot_w / 2, kHeight - 24, 13, 'c');
+  canvas.text(plot.y_label, 8, kTop - 30, 13);
+  canvas.text(plot.title, kWidth / 2, 12, 15, 'c');
+  const int half_column = std::max(3, plot_w / n / 3);
+  for (size_t k = 0; k < plot.series.size(); ++k) {
+    const Color& c = palette[k % 6];
+    const auto& series = plot.series[k];
+    for (size_t i = 0; i < series.values.size() && i < plot.categories.size(); ++i) {
+      const double y = series.values[i];
+      if (!std::isfinite(y)) continue;
+      if (series.dash) canvas.line(X(static_cast<int>(i)) - half_column, Y(y), X(static_cast<int>(i)) + half_column, Y(y), c, 3);
+      else canvas.disc(X(static_cast<int>(i)), Y(y), 4, c);
+    }
+    const int ly = kTop + 14 + 20 * static_cast<int>(k), lx = kLeft + plot_w + 16;
+    if (series.dash) canvas.line(lx, ly, lx + 20, ly, c, 3);
+    else canvas.disc(lx + 10, ly, 4, c);
+    canvas.text(series.name, lx + 28, ly - 8, 12);
   }
   canvas.save(path);
 }

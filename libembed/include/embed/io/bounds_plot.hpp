@@ -1,6 +1,6 @@
 #pragma once
-// PNG step plots: bounds over time (the paper's Fig. 7), and ablation curves
-// (Fig. 12). Drawn into an image without a render window, so no X server is
+// PNG plots: bounds over time (the paper's Fig. 7), ablation curves
+// (Fig. 12) and per-model costs of a collection (Fig. 10). Drawn into an image without a render window, so no X server is
 // needed.
 #include <array>
 #include <string>
@@ -24,6 +24,24 @@ struct StepPlot {
 
 /// @throw std::runtime_error when the file cannot be written
 void write_step_plot(const std::string& path, const StepPlot& plot);
+
+/// One value per category, drawn as dots (or short dashes) in one colour.
+struct ColumnSeries {
+  std::string name;
+  std::vector<double> values;  ///< per category; non-finite values are skipped
+  bool dash = false;           ///< a horizontal dash instead of a dot (e.g. a lower bound)
+};
+
+/// Categories side by side on the x axis, each a column of the series'
+/// values (the paper's Fig. 10: one column per model, one dot per method).
+struct ColumnPlot {
+  std::string title, y_label;
+  std::vector<std::string> categories;
+  std::vector<ColumnSeries> series;
+};
+
+/// @throw std::runtime_error when the file cannot be written
+void write_column_plot(const std::string& path, const ColumnPlot& plot);
 
 struct BoundSample {
   double time_s;

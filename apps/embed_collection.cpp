@@ -1,0 +1,138 @@
+// embed-collection: one template layout into every model of a collection,
+// one `embed` process per model, resumable, with a summary (paper Sec. 5.2).
+// Thin by design: parse, call embed::io's collection functions, report.
+#include "embed/errors.hpp"
+#include "embed/io/collection.hpp"
+#include "embed/mesh_validation.hpp"
+#include "embed/polygon_soup.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+namespace {
+
+enum ExitCode { kOk = 0, kUsage = 1, kInvalidInput = 2, kNotAllOk = 3, kInternal = 4 };
+
+const char* kDescription = R"(Embed one template layout into every model of a collection.
+
+Each mesh in --models-dir (.obj .off .ply .stl) is embedded by its own `embed`
+process (branch-and-bound, greedy incumbents from all four orders) with the
+landmark file of the same stem from --landmarks-dir; layout vertex i sits on
+the model vertex given by line i. A crash, a refusal or a hang (killed after
+1.5 x --time-limit + 60 s) in one model loses nothing else.
+
+Resumable: a model counts as finished once its status file is written (after
+its process ended); a rerun skips finished models (--retry-failed reruns the
+ones that did not end "ok") and discards the partial outputs of unfinished ones.
+
+Outputs in --out DIR:
+  models/NAME/       embed's outputs per model (report.json, paths.vtp, ...)
+  logs/NAME.log      its messages
+  status/NAME.json   status: ok, no_embedding, failed, error, crashed, timeout; reason
+  summary.csv, summary.json   per model: greedy costs, B&B cost, lower bound,
+                     gap, proven, time to best, status and reason
+  summary.png        per model each method's cost and the proven lower bound
+                     (the paper's Fig. 10)
+
+--only NAME runs one model and writes no summary (exit 0 once the model has a
+status, whatever it is); --gather only writes the summary; --list prints the
+models. Together they let a workflow engine schedule the models (see
+apps/workflow/Snakefile).
+
+Exit codes: 0 all models ok, 1 usage error, 2 invalid input (template,
+directories), 3 some models did not end ok (see the summary), 4 internal error.
+
+Example:
+  embed-collection --layout template.obj --landmarks-dir lm/ --models-dir meshes/ --jobs 2 --out runs/c1
+)";
+
+std::string embed_program() {
+  const auto self = std::filesystem::read_symlink("/proc/self/exe");
+  return (self.parent_path() / "embed").string();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{kDescription, "embed-collection"};
+  embed::io::CollectionSettings settings;
+  std::string landmarks_dir, models_dir;
+  bool gather_only = false, list_only = false, quiet = false;
+  int threads = 0;
+  app.add_option("--layout", settings.layout_path, "template layout (polygon mesh, vertex i = landmark i)")
+      ->required();
+  app.add_option("--landmarks-dir", landmarks_dir, "landmark files, one per model, named like the model")
+      ->required();
+  app.add_option("--models-dir", models_dir, "the models")->required();
+  app.add_option("--out", settings.out_dir, "output directory")->default_val("collection_out");
+  app.add_option("--time-limit", settings.time_limit_s, "branch-and-bound time limit per model, seconds")
+      ->check(CLI::PositiveNumber)
+      ->default_val(300);
+  app.add_option("--gap", settings.gap, "relative optimality gap")->check(CLI::Range(0.0, 1.0))->default_val(0.01);
+  app.add_option("--jobs", settings.jobs, "models at once")->check(CLI::Range(1, 256))->default_val(1);
+  app.add_option("--threads", threads, "threads per model, 0 = cores / jobs")->check(CLI::Range(0, 256))->default_val(0);
+  app.add_flag("--retry-failed", settings.retry_failed, "rerun finished models whose status is not ok");
+  app.add_option("--only", settings.only, "run only these models (by name); no summary");
+  auto* gather = app.add_flag("--gather", gather_only, "run nothing; write the summary of what has finished");
+  gather->excludes(app.get_option("--only"));
+  app.add_flag("--list", list_only, "print the collection (name, mesh, landmark file; tab-separated) and exit")
+      ->excludes(gather);
+  app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kOk : kUsage;
+  }
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  settings.threads_per_job = threads > 0 ? threads : std::max(1, cores / settings.jobs);
+  settings.embed_exe = embed_program();
+  if (::access(settings.embed_exe.c_str(), X_OK) != 0) {
+    std::cerr << "internal error: the embed program is not beside embed-collection (" << settings.embed_exe << ")\n";
+    return kInternal;
+  }
+  try {
+    // A bad template would fail every model the same way: refuse it once.
+    embed::validate_layout(embed::read_polygon_soup(settings.layout_path));
+    const auto models = embed::io::find_collection(models_dir, landmarks_dir);
+    for (const auto& name : settings.only)
+      if (std::none_of(models.begin(), models.end(), [&](const auto& m) { return m.name == name; }))
+        throw embed::InputError(models_dir + ": no model named '" + name + "'");
+    if (list_only) {
+      for (const auto& m : models) std::cout << m.name << '\t' << m.mesh_path << '\t' << m.landmarks_path << '\n';
+      return kOk;
+    }
+    if (!gather_only) {
+      if (!quiet)
+        settings.on_finished = [](const embed::io::CollectionModel& m, const embed::io::JobStatus& s, int done,
+                                  int total) {
+          std::cerr << '[' << done << '/' << total << "] " << m.name << ": " << embed::io::to_string(s.outcome)
+                    << (s.reason.empty() ? "" : " (" + s.reason + ")") << ", " << s.wall_s << " s\n";
+        };
+      const int ran = embed::io::run_collection(models, settings);
+      if (!quiet) std::cerr << ran << " models run, " << (settings.only.empty() ? models.size() : settings.only.size()) - ran
+                            << " already finished\n";
+    }
+    if (!settings.only.empty()) return kOk;  // each model has its status; the summary tells how it went
+    const auto rows = embed::io::gather_summary(models, settings.out_dir);
+    embed::io::write_summary(rows, settings.out_dir,
+                             "layout " + std::filesystem::path(settings.layout_path).filename().string() + " into " +
+                                 std::to_string(models.size()) + " models");
+    int ok = 0, proven = 0;
+    for (const auto& r : rows) ok += r.status == "ok", proven += r.proven;
+    if (!quiet)
+      std::cout << ok << " of " << rows.size() << " models embedded, " << proven << " proven within the gap\nwrote "
+                << settings.out_dir << "/summary.csv, summary.json, summary.png\n";
+    return ok == static_cast<int>(rows.size()) ? kOk : kNotAllOk;
+  } catch (const embed::InputError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kInvalidInput;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << '\n';
+    return kInternal;
+  }
+}
