@@ -22,6 +22,7 @@ add_library(embed
   src/path_network.cpp
   src/disk_map.cpp
   src/smoothing.cpp
+  src/landmark_walk.cpp
 )
 add_library(embed::embed ALIAS embed)
 target_include_directories(embed PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
