@@ -23,6 +23,8 @@ add_library(embed
   src/disk_map.cpp
   src/smoothing.cpp
   src/landmark_walk.cpp
+  src/cost_jumps.cpp
+  src/jitter_experiment.cpp
 )
 add_library(embed::embed ALIAS embed)
 target_include_directories(embed PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

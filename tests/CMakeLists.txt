@@ -17,6 +17,7 @@ add_executable(test_embed
   embed/test_polygon_export.cpp
   embed/test_textured_export.cpp
   embed/test_landmark_walk.cpp
+  embed/test_jitter_experiment.cpp
   embed/invariants.cpp
 )
 target_link_libraries(test_embed PRIVATE test_main embed::embed embed::io ${VTK_LIBRARIES} TinyGLTF::TinyGLTF)
