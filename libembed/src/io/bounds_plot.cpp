@@ -88,45 +88,74 @@ std::string format(double v) {
   return buf;
 }
 
-}  // namespace
+const Color kPalette[] = {{200, 40, 40}, {40, 90, 200}, {30, 150, 60}, {220, 140, 20}, {130, 60, 170}, {20, 160, 170}};
 
-void write_step_plot(const std::string& path, const StepPlot& plot) {
-  Canvas canvas;
+/// The y range of every finite value, padded by 5%; a flat range widened.
+std::pair<double, double> y_range(const std::vector<std::vector<std::pair<double, double>>>& series) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const auto& series : plot.series)
-    for (const auto& [x, y] : series.points)
+  for (const auto& points : series)
+    for (const auto& [x, y] : points)
       if (std::isfinite(y)) lo = std::min(lo, y), hi = std::max(hi, y);
   if (!(lo <= hi)) lo = 0, hi = 1;
   if (hi - lo < 1e-9 * std::max(1.0, std::abs(hi))) lo -= 0.5, hi += 0.5;
   const double pad = 0.05 * (hi - lo);
-  lo -= pad;
-  hi += pad;
-  const double x_max = std::max(plot.x_max, 1e-3);
-  const int plot_w = kWidth - kLeft - kRight, plot_h = kHeight - kTop - kBottom;
-  auto X = [&](double t) { return kLeft + static_cast<int>(std::lround(plot_w * std::clamp(t / x_max, 0.0, 1.0))); };
-  auto Y = [&](double v) { return kTop + static_cast<int>(std::lround(plot_h * (hi - std::clamp(v, lo, hi)) / (hi - lo))); };
+  return {lo - pad, hi + pad};
+}
 
-  const Color axis = {60, 60, 60}, grid = {225, 225, 225};
-  const Color palette[] = {{200, 40, 40}, {40, 90, 200}, {30, 150, 60}, {220, 140, 20}, {130, 60, 170}, {20, 160, 170}};
-  for (int k = 0; k <= 5; ++k) {
-    const double v = lo + (hi - lo) * k / 5, t = x_max * k / 5;
-    canvas.line(kLeft, Y(v), kLeft + plot_w, Y(v), grid);
-    canvas.line(X(t), kTop, X(t), kTop + plot_h, grid);
-    canvas.text(format(v), kLeft - 8, Y(v) - 8, 12, 'r');
-    canvas.text(format(t), X(t), kTop + plot_h + 6, 12, 'c');
+/// Axes, grid, tick labels, titles; maps data to pixels.
+class Frame {
+public:
+  Frame(Canvas& canvas, double x_lo, double x_hi, double y_lo, double y_hi, const std::string& title,
+        const std::string& x_label, const std::string& y_label)
+      : canvas_(canvas), x_lo_(x_lo), x_hi_(x_hi), y_lo_(y_lo), y_hi_(y_hi) {
+    const Color axis = {60, 60, 60}, grid = {225, 225, 225};
+    for (int k = 0; k <= 5; ++k) {
+      const double v = y_lo + (y_hi - y_lo) * k / 5, t = x_lo + (x_hi - x_lo) * k / 5;
+      canvas.line(kLeft, Y(v), kLeft + kPlotW, Y(v), grid);
+      canvas.line(X(t), kTop, X(t), kTop + kPlotH, grid);
+      canvas.text(format(v), kLeft - 8, Y(v) - 8, 12, 'r');
+      canvas.text(format(t), X(t), kTop + kPlotH + 6, 12, 'c');
+    }
+    canvas.line(kLeft, kTop, kLeft, kTop + kPlotH, axis);
+    canvas.line(kLeft, kTop + kPlotH, kLeft + kPlotW, kTop + kPlotH, axis);
+    canvas.text(x_label, kLeft + kPlotW / 2, kHeight - 28, 13, 'c');
+    canvas.text(y_label, 8, kTop - 30, 13);
+    canvas.text(title, kLeft + kPlotW / 2, 12, 15, 'c');
   }
-  canvas.line(kLeft, kTop, kLeft, kTop + plot_h, axis);
-  canvas.line(kLeft, kTop + plot_h, kLeft + plot_w, kTop + plot_h, axis);
-  canvas.text(plot.x_label, kLeft + plot_w / 2, kHeight - 28, 13, 'c');
-  canvas.text(plot.y_label, 8, kTop - 30, 13);
-  canvas.text(plot.title, kLeft + plot_w / 2, 12, 15, 'c');
+  int X(double t) const {
+    return kLeft + static_cast<int>(std::lround(kPlotW * std::clamp((t - x_lo_) / (x_hi_ - x_lo_), 0.0, 1.0)));
+  }
+  int Y(double v) const {
+    return kTop + static_cast<int>(std::lround(kPlotH * (y_hi_ - std::clamp(v, y_lo_, y_hi_)) / (y_hi_ - y_lo_)));
+  }
+  void legend(size_t k, const std::string& name, const Color& c) {
+    const int ly = kTop + 14 + 20 * static_cast<int>(k);
+    canvas_.line(kLeft + kPlotW - 200, ly, kLeft + kPlotW - 170, ly, c, 2);
+    canvas_.text(name, kLeft + kPlotW - 162, ly - 8, 12);
+  }
+  static constexpr int kPlotW = kWidth - kLeft - kRight, kPlotH = kHeight - kTop - kBottom;
+
+private:
+  Canvas& canvas_;
+  double x_lo_, x_hi_, y_lo_, y_hi_;
+};
+
+}  // namespace
+
+void write_step_plot(const std::string& path, const StepPlot& plot) {
+  Canvas canvas;
+  std::vector<std::vector<std::pair<double, double>>> all;
+  for (const auto& series : plot.series) all.push_back(series.points);
+  const auto [lo, hi] = y_range(all);
+  const double x_max = std::max(plot.x_max, 1e-3);
+  Frame frame(canvas, 0, x_max, lo, hi, plot.title, plot.x_label, plot.y_label);
   for (size_t k = 0; k < plot.series.size(); ++k) {
-    const Color& c = palette[k % 6];
+    const Color& c = kPalette[k % 6];
     bool have = false;
     int px = 0, py = 0;
     for (const auto& [x, y] : plot.series[k].points) {
       if (!std::isfinite(y)) continue;
-      const int sx = X(x), sy = Y(y);
+      const int sx = frame.X(x), sy = frame.Y(y);
       if (have) {
         canvas.line(px, py, sx, py, c, 2);
         canvas.line(sx, py, sx, sy, c, 2);
@@ -135,10 +164,47 @@ void write_step_plot(const std::string& path, const StepPlot& plot) {
       px = sx;
       py = sy;
     }
-    if (have) canvas.line(px, py, X(x_max), py, c, 2);
-    const int ly = kTop + 14 + 20 * static_cast<int>(k);
-    canvas.line(kLeft + plot_w - 200, ly, kLeft + plot_w - 170, ly, c, 2);
-    canvas.text(plot.series[k].name, kLeft + plot_w - 162, ly - 8, 12);
+    if (have) canvas.line(px, py, frame.X(x_max), py, c, 2);
+    frame.legend(k, plot.series[k].name, c);
+  }
+  canvas.save(path);
+}
+
+void write_line_plot(const std::string& path, const LinePlot& plot) {
+  Canvas canvas;
+  std::vector<std::vector<std::pair<double, double>>> all;
+  double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo;
+  for (const auto& series : plot.series) {
+    all.push_back(series.points);
+    for (const auto& [x, y] : series.points)
+      if (std::isfinite(x) && std::isfinite(y)) x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x);
+  }
+  if (!(x_lo <= x_hi)) x_lo = 0, x_hi = 1;
+  if (x_hi - x_lo < 1e-12) x_hi = x_lo + 1;
+  const auto [lo, hi] = y_range(all);
+  Frame frame(canvas, x_lo, x_hi, lo, hi, plot.title, plot.x_label, plot.y_label);
+  for (size_t k = 0; k < plot.series.size(); ++k) {
+    const Color& c = kPalette[k % 6];
+    bool have = false;
+    int px = 0, py = 0;
+    for (const auto& [x, y] : plot.series[k].points) {
+      if (!std::isfinite(x) || !std::isfinite(y)) {
+        have = false;
+        continue;
+      }
+      const int sx = frame.X(x), sy = frame.Y(y);
+      if (have) canvas.line(px, py, sx, sy, c, 2);
+      // Series often coincide (several orders find the same paths); markers
+      // of different sizes keep each one visible.
+      const int r = 2 + static_cast<int>(plot.series.size() - 1 - k);
+      for (int dx = -r; dx <= r; ++dx)
+        for (int dy = -r; dy <= r; ++dy)
+          if (std::abs(dx) == r || std::abs(dy) == r) canvas.pixel(sx + dx, sy + dy, c);
+      have = true;
+      px = sx;
+      py = sy;
+    }
+    frame.legend(k, plot.series[k].name, c);
   }
   canvas.save(path);
 }

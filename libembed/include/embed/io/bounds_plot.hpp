@@ -1,6 +1,7 @@
 #pragma once
-// PNG step plots: bounds over time (the paper's Fig. 7), and ablation curves
-// (Fig. 12). Drawn into an image without a render window, so no X server is
+// PNG plots: step plots of bounds over time (the paper's Fig. 7) and
+// ablation curves (Fig. 12), line plots of cost against landmark travel
+// (Fig. 13). Drawn into an image without a render window, so no X server is
 // needed.
 #include <array>
 #include <string>
@@ -24,6 +25,21 @@ struct StepPlot {
 
 /// @throw std::runtime_error when the file cannot be written
 void write_step_plot(const std::string& path, const StepPlot& plot);
+
+/// A polyline through its points with a marker at each; non-finite y values
+/// break the line.
+struct LineSeries {
+  std::string name;
+  std::vector<std::pair<double, double>> points;
+};
+
+struct LinePlot {
+  std::string title, x_label, y_label;
+  std::vector<LineSeries> series;  ///< distinct colours, with a legend; x range fitted to the points
+};
+
+/// @throw std::runtime_error when the file cannot be written
+void write_line_plot(const std::string& path, const LinePlot& plot);
 
 struct BoundSample {
   double time_s;
