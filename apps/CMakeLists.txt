@@ -13,3 +13,7 @@ target_link_libraries(quadmesh PRIVATE embed::embed embed::io quad::quad CLI11::
 add_executable(crossparam crossparam.cpp)
 set_target_properties(crossparam PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(crossparam PRIVATE embed::embed embed::io map::map CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(jitter_experiment jitter_experiment.cpp)
+set_target_properties(jitter_experiment PROPERTIES OUTPUT_NAME jitter-experiment RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(jitter_experiment PRIVATE embed::embed embed::io CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,6 +1,6 @@
 #pragma once
 // Command-line options shared by the tools that embed a layout (`embed`,
-// `quadmesh`): inputs, landmarks, orientation, algorithm and
+// `quadmesh`, `jitter-experiment`): inputs, landmarks, orientation, algorithm and
 // branch-and-bound settings, the progress line and the report sections.
 #include "embed/io/atomic_output.hpp"
 #include "embed/problem.hpp"
@@ -30,15 +30,17 @@ struct UsageError : std::runtime_error {
 
 class EmbeddingCli {
 public:
-  /// Registers the options on `app`.
-  void add_options(CLI::App& app) {
+  /// Registers the options on `app`; without --algo for tools that run
+  /// every algorithm.
+  void add_options(CLI::App& app, bool with_algorithm = true) {
     app.add_option("files", positional_, "LAYOUT TARGET, or just TARGET with --layout")->expected(1, 2);
     app.add_option("--layout", layout_, "layout mesh (alternative to the first positional argument)");
     app.add_option("--landmarks", landmarks_, "landmark file: line i = target vertex of layout vertex i "
                                               "('id', 'id x y z' or 'lk id'; 0-based)");
-    app.add_option("--algo", algo_, "bnb (branch-and-bound), greedy (shortest first), praun, kraevoy, schreiner")
-        ->check(CLI::IsMember({"bnb", "greedy", "praun", "kraevoy", "schreiner"}))
-        ->default_val("bnb");
+    if (with_algorithm)
+      app.add_option("--algo", algo_, "bnb (branch-and-bound), greedy (shortest first), praun, kraevoy, schreiner")
+          ->check(CLI::IsMember({"bnb", "greedy", "praun", "kraevoy", "schreiner"}))
+          ->default_val("bnb");
     auto* flip_opt = app.add_flag("--flip-layout", flip_, "reverse the layout's orientation");
     app.add_flag("--keep-orientation", keep_, "never reverse the layout, even if it faces against the target")
         ->excludes(flip_opt);

@@ -49,3 +49,13 @@ target_compile_definitions(test_crossparam_cli PRIVATE
   CROSSPARAM_EXE="$<TARGET_FILE:crossparam>")
 add_dependencies(test_crossparam_cli crossparam)
 catch_discover_tests(test_crossparam_cli)
+
+add_executable(test_jitter_cli test_jitter_cli.cpp)
+target_link_libraries(test_jitter_cli PRIVATE test_main embed::embed nlohmann_json::nlohmann_json)
+target_include_directories(test_jitter_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../embed)
+target_compile_definitions(test_jitter_cli PRIVATE
+  LE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LE_SHARED_DATA="${LE_SHARED_DATA}"
+  JITTER_EXE="$<TARGET_FILE:jitter_experiment>")
+add_dependencies(test_jitter_cli jitter_experiment)
+catch_discover_tests(test_jitter_cli)
