@@ -188,10 +188,11 @@ int main(int argc, char** argv) {
                        {"travel", s.travel},
                        {"runs", runs}});
     }
-    Json jump_counts = Json::object(), judged = Json::object(), incomplete = Json::object();
+    Json jump_counts = Json::object(), judged = Json::object(), incomplete = Json::object(), ratio = Json::object();
     for (size_t a = 0; a < names.size(); ++a) {
       jump_counts[names[a]] = result.jumps[a].jump_count;
       judged[names[a]] = result.jumps[a].judged_steps;
+      ratio[names[a]] = apps::finite_or_null(result.jumps[a].max_change_ratio);
       int n = 0;
       for (const auto& s : result.steps) n += !s.runs[a].complete;
       incomplete[names[a]] = n;
@@ -221,6 +222,7 @@ int main(int argc, char** argv) {
     report["steps"] = steps;
     report["jump_counts"] = jump_counts;
     report["judged_steps"] = judged;
+    report["max_change_ratio"] = ratio;
     report["incomplete_runs"] = incomplete;
     report["timings"] = {{"load_s", load_s}, {"experiment_s", result.seconds}, {"total_s", seconds_since(t_start)}};
     {
@@ -230,14 +232,15 @@ int main(int argc, char** argv) {
     }
     out->commit();
 
-    std::printf("%-10s %6s %7s %11s %10s %10s\n", "method", "jumps", "judged", "incomplete", "cost_0", "cost_K");
+    std::printf("%-10s %6s %7s %11s %10s %10s %10s\n", "method", "jumps", "judged", "incomplete", "max_ratio", "cost_0",
+                "cost_K");
     for (size_t a = 0; a < names.size(); ++a) {
       auto cost = [&](const embed::JitterStep& s) {
         return s.runs[a].complete ? s.runs[a].cost : std::nan("");
       };
-      std::printf("%-10s %6d %7d %11d %10.4f %10.4f\n", names[a].c_str(), result.jumps[a].jump_count,
-                  result.jumps[a].judged_steps, incomplete[names[a]].get<int>(), cost(result.steps.front()),
-                  cost(result.steps.back()));
+      std::printf("%-10s %6d %7d %11d %10.3f %10.4f %10.4f\n", names[a].c_str(), result.jumps[a].jump_count,
+                  result.jumps[a].judged_steps, incomplete[names[a]].get<int>(), result.jumps[a].max_change_ratio,
+                  cost(result.steps.front()), cost(result.steps.back()));
     }
     if (!quiet)
       std::printf("mean travel %.4g over %d steps, %.1f s; wrote %s/\n", result.steps.back().mean_travel,

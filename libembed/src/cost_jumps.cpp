@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace embed {
@@ -26,7 +27,10 @@ JumpAnalysis find_jumps(const std::vector<std::optional<double>>& costs, const s
       continue;
     }
     const double threshold = motion_bounds[k - 1] + criterion.relative_slack * std::max(*costs[k - 1], *costs[k]);
-    const bool jump = std::abs(*costs[k] - *costs[k - 1]) > threshold;
+    const double change = std::abs(*costs[k] - *costs[k - 1]);
+    const bool jump = change > threshold;
+    if (threshold > 0) a.max_change_ratio = std::max(a.max_change_ratio, change / threshold);
+    else if (change > 0) a.max_change_ratio = std::numeric_limits<double>::infinity();
     a.jumps.push_back(jump);
     a.thresholds.push_back(threshold);
     a.jump_count += jump;

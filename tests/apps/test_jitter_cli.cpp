@@ -83,6 +83,7 @@ TEST_CASE("jitter-experiment: one row per step, B&B never above a greedy order, 
   const double slack = report["jump_criterion"]["relative_slack"].get<double>();
 
   std::map<std::string, int> jumps;
+  std::map<std::string, double> ratio;
   for (int k = 0; k <= steps; ++k) {
     const auto& row = rows[k + 1];
     const auto& step = report["steps"][k];
@@ -112,13 +113,18 @@ TEST_CASE("jitter-experiment: one row per step, B&B never above a greedy order, 
         continue;
       }
       const double a = std::stod(then), b = std::stod(now);
-      const bool jump = std::abs(b - a) > 3 * moved + slack * std::max(a, b);
+      const double threshold = 3 * moved + slack * std::max(a, b);
+      const bool jump = std::abs(b - a) > threshold;
+      ratio[m] = std::max(ratio[m], std::abs(b - a) / threshold);
       REQUIRE(flag == (jump ? "1" : "0"));
       REQUIRE(step["runs"][m]["jump"].get<bool>() == jump);
       jumps[m] += jump;
     }
   }
-  for (const char* m : kMethods) REQUIRE(report["jump_counts"][m].get<int>() == jumps[m]);
+  for (const char* m : kMethods) {
+    REQUIRE(report["jump_counts"][m].get<int>() == jumps[m]);
+    REQUIRE(report["max_change_ratio"][m].get<double>() == Approx(ratio[m]));
+  }
 }
 
 TEST_CASE("jitter-experiment: the same seed gives the same walk", "[apps]") {

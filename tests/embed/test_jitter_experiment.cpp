@@ -34,6 +34,7 @@ TEST_CASE("find_jumps: changes beyond motion plus slack, in either direction", "
   REQUIRE(a.judged_steps == 4);
   REQUIRE(*a.thresholds[1] == Approx(0.9 + 0.02 * 12.0));
   REQUIRE(*a.thresholds[4] == Approx(0.5 + 0.02 * 11.0));
+  REQUIRE(a.max_change_ratio == Approx(3.0 / (0.5 + 0.02 * 11.0)));
 }
 
 TEST_CASE("find_jumps: a change equal to the threshold is no jump", "[jitter]") {

@@ -40,6 +40,9 @@ struct JumpAnalysis {
   std::vector<std::optional<double>> thresholds;
   int jump_count = 0;
   int judged_steps = 0;  ///< steps where both costs were there
+  /// Largest |change| / threshold over the judged steps (> 1 iff a jump):
+  /// how close the method came to a jump, or how far past it went.
+  double max_change_ratio = 0;
 };
 
 /// @param costs per step (K + 1 entries), nullopt for no complete embedding
