@@ -48,7 +48,7 @@ public:
                                        "(layouts modelled in another frame)");
     app.add_flag("-q,--quiet", quiet_, "print nothing but warnings and errors (no progress)");
     auto& bnb = settings_.branch_and_bound;
-    auto* group = app.add_option_group("branch-and-bound", "settings of --algo bnb");
+    auto* group = app.add_option_group("branch-and-bound", with_algorithm ? "settings of --algo bnb" : "settings of the bnb runs");
     group->add_option("--gap", bnb.gap, "relative optimality gap for termination and pruning")
         ->check(CLI::Range(0.0, 1.0))
         ->default_val(0.01);
