@@ -27,3 +27,7 @@ add_dependencies(embed_collection embed_app)
 add_executable(make_collection make_collection.cpp)
 set_target_properties(make_collection PROPERTIES OUTPUT_NAME make-collection RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(make_collection PRIVATE embed::embed embed::io CLI11::CLI11)
+
+add_executable(jitter_experiment jitter_experiment.cpp)
+set_target_properties(jitter_experiment PROPERTIES OUTPUT_NAME jitter-experiment RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(jitter_experiment PRIVATE embed::embed embed::io CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -72,3 +72,13 @@ if(SNAKEMAKE_EXECUTABLE)
 else()
   message(STATUS "snakemake not found; the workflow test is not registered (scripts/install-deps.sh installs it)")
 endif()
+
+add_executable(test_jitter_cli test_jitter_cli.cpp)
+target_link_libraries(test_jitter_cli PRIVATE test_main embed::embed nlohmann_json::nlohmann_json)
+target_include_directories(test_jitter_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../embed)
+target_compile_definitions(test_jitter_cli PRIVATE
+  LE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LE_SHARED_DATA="${LE_SHARED_DATA}"
+  JITTER_EXE="$<TARGET_FILE:jitter_experiment>")
+add_dependencies(test_jitter_cli jitter_experiment)
+catch_discover_tests(test_jitter_cli)
