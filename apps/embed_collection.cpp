@@ -122,12 +122,17 @@ int main(int argc, char** argv) {
     embed::io::write_summary(rows, settings.out_dir,
                              "layout " + std::filesystem::path(settings.layout_path).filename().string() + " into " +
                                  std::to_string(models.size()) + " models");
-    int ok = 0, proven = 0;
-    for (const auto& r : rows) ok += r.status == "ok", proven += r.proven;
-    if (!quiet)
-      std::cout << ok << " of " << rows.size() << " models embedded, " << proven << " proven within the gap\nwrote "
-                << settings.out_dir << "/summary.csv, summary.json, summary.png\n";
-    return ok == static_cast<int>(rows.size()) ? kOk : kNotAllOk;
+    const auto a = embed::io::aggregate(rows);
+    if (!quiet) {
+      auto percent = [&](int n) { return std::to_string(rows.empty() ? 0 : (100 * n + a.models / 2) / a.models) + "%"; };
+      std::cout << a.ok << " of " << a.models << " models embedded; proven within 1%: " << percent(a.proven_1_percent)
+                << ", within 5%: " << percent(a.proven_5_percent)
+                << "; best found within 10 s: " << percent(a.best_within_10_s) << "; branch-and-bound shorter than "
+                << "every greedy order on " << a.bnb_better << " (mean " << 100 * a.mean_improvement << "%, max "
+                << 100 * a.max_improvement << "%)\nwrote " << settings.out_dir
+                << "/summary.csv, summary.json, summary.png\n";
+    }
+    return a.ok == a.models ? kOk : kNotAllOk;
   } catch (const embed::InputError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return kInvalidInput;

@@ -4,6 +4,7 @@
 #include "embed/errors.hpp"
 #include "embed/io/atomic_output.hpp"
 #include "embed/io/polygon_export.hpp"
+#include "embed/landmark_walk.hpp"
 #include "embed/landmarks.hpp"
 #include "embed/layout_decimation.hpp"
 #include "embed/polygon_soup.hpp"
@@ -26,9 +27,10 @@ Writes --count copies of MESH, each moved by a random smooth deformation of
 space (seeded: a rotation with anisotropic scaling and four Gaussian bumps,
 a diffeomorphism for --strength <= 1, so no copy intersects itself or turns a
 triangle over), with the same connectivity, so the landmarks of MESH
-correspond on every copy:
+correspond on every copy (with --landmark-noise H, each landmark of copies
+1.. walks H random edges from there, like annotations by different hands):
   DIR/models/NAME_K.obj       copy K (K = 0 is MESH itself)
-  DIR/landmarks/NAME_K.txt    its landmarks (vertex ids, same as LANDMARKS)
+  DIR/landmarks/NAME_K.txt    its landmarks (vertex ids)
 A layout for the collection comes from `make-layout` on copy 0; then
 `embed-collection --models-dir DIR/models --landmarks-dir DIR/landmarks`.
 
@@ -43,11 +45,16 @@ int main(int argc, char** argv) {
   int count = 10;
   std::uint64_t seed = 1;
   double strength = 1.0;
+  int landmark_noise = 0;
   app.add_option("mesh", mesh_path, "triangle mesh")->required();
   app.add_option("landmarks", landmarks_path, "its landmarks (ids, or a mesh whose vertices are snapped)")->required();
   app.add_option("--count", count, "models in the collection")->check(CLI::Range(1, 100000))->default_val(10);
   app.add_option("--seed", seed, "seed of the first deformation (copy K uses seed + K)")->default_val(1);
   app.add_option("--strength", strength, "deformation strength, 0..1")->check(CLI::Range(0.0, 1.0))->default_val(1.0);
+  app.add_option("--landmark-noise", landmark_noise,
+                 "edges each landmark of copies 1.. walks at random (annotation noise; 0 = exact correspondence)")
+      ->check(CLI::Range(0, 1000))
+      ->default_val(0);
   app.add_option("--out", out_dir, "output directory")->default_val("collection");
   try {
     app.parse(argc, argv);
@@ -57,7 +64,8 @@ int main(int argc, char** argv) {
   try {
     const embed::PolygonSoup mesh = embed::read_polygon_soup(mesh_path);
     embed::check_decimation_input(mesh);
-    const std::vector<int> landmarks = embed::read_landmarks(landmarks_path, embed::RefinableMesh(mesh));
+    const embed::RefinableMesh connectivity(mesh);
+    const std::vector<int> landmarks = embed::read_landmarks(landmarks_path, connectivity);
     const std::string name = std::filesystem::path(mesh_path).stem().string();
     embed::io::AtomicOutputDir models(std::filesystem::path(out_dir) / "models");
     embed::io::AtomicOutputDir landmark_files(std::filesystem::path(out_dir) / "landmarks");
@@ -65,8 +73,16 @@ int main(int argc, char** argv) {
       const std::string model = name + "_" + std::to_string(k);
       const embed::PolygonSoup copy = k == 0 ? mesh : embed::shapes::smooth_deformation(mesh, seed + k, strength);
       embed::io::write_obj(models.file(model + ".obj").string(), {copy.points, copy.faces, {}, {}});
+      std::vector<int> ids_k = landmarks;
+      if (k > 0 && landmark_noise > 0) {
+        embed::LandmarkWalkOptions walk;
+        walk.seed = seed + k;
+        walk.steps = 1;
+        walk.hops_per_step = landmark_noise;
+        ids_k = embed::walk_landmarks(connectivity, landmarks, walk).steps.back().landmarks;
+      }
       std::ofstream ids(landmark_files.file(model + ".txt"));
-      for (int v : landmarks) ids << v << '\n';
+      for (int v : ids_k) ids << v << '\n';
       if (!ids) throw std::runtime_error("cannot write the landmarks of " + model);
     }
     models.commit();

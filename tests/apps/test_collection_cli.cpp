@@ -219,6 +219,12 @@ TEST_CASE("embed-collection: a complete summary; bad models fail with their reas
   REQUIRE(summary.at("models").size() == 4);
   REQUIRE(summary.at("status_counts").at("ok") == 2);
   REQUIRE(summary.at("status_counts").at("failed") == 2);
+  const auto& aggregate = summary.at("aggregate");
+  REQUIRE(aggregate.at("models") == 4);
+  REQUIRE(aggregate.at("ok") == 2);
+  int proven = 0;
+  for (const auto& row : rows) proven += row.at("status") == "ok" && std::stod(row.at("gap")) <= 0.01;
+  REQUIRE(aggregate.at("proven_1_percent") == proven);
   REQUIRE(fs::file_size(fs::path(out) / "summary.png") > 1000);
 }
 

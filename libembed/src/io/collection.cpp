@@ -334,6 +334,29 @@ std::vector<SummaryRow> gather_summary(const std::vector<CollectionModel>& model
   return rows;
 }
 
+CollectionAggregate aggregate(const std::vector<SummaryRow>& rows) {
+  CollectionAggregate a;
+  a.models = static_cast<int>(rows.size());
+  for (const auto& r : rows) {
+    if (r.status != "ok" || !std::isfinite(r.bnb_cost)) continue;
+    ++a.ok;
+    a.proven_1_percent += r.gap <= 0.01;
+    a.proven_5_percent += r.gap <= 0.05;
+    a.best_within_10_s += r.time_to_best_s <= 10;
+    double best_greedy = INFINITY;
+    for (double g : {r.praun, r.kraevoy, r.schreiner, r.shortest_first})
+      if (std::isfinite(g)) best_greedy = std::min(best_greedy, g);
+    if (!std::isfinite(best_greedy)) continue;
+    const double improvement = (best_greedy - r.bnb_cost) / best_greedy;
+    if (improvement <= 1e-9) continue;
+    ++a.bnb_better;
+    a.mean_improvement += improvement;
+    a.max_improvement = std::max(a.max_improvement, improvement);
+  }
+  if (a.bnb_better > 0) a.mean_improvement /= a.bnb_better;
+  return a;
+}
+
 void write_summary(const std::vector<SummaryRow>& rows, const std::string& out_dir, const std::string& title) {
   AtomicOutputDir staged(out_dir);
   {
@@ -371,7 +394,16 @@ void write_summary(const std::vector<SummaryRow>& rows, const std::string& out_d
   }
   {
     std::ofstream json(staged.file("summary.json"));
-    json << Json{{"models", models}, {"status_counts", counts}}.dump(2) << '\n';
+    const CollectionAggregate a = aggregate(rows);
+    const Json figures = {{"models", a.models},
+                          {"ok", a.ok},
+                          {"proven_1_percent", a.proven_1_percent},
+                          {"proven_5_percent", a.proven_5_percent},
+                          {"best_within_10_s", a.best_within_10_s},
+                          {"bnb_better_than_every_greedy", a.bnb_better},
+                          {"mean_improvement", a.mean_improvement},
+                          {"max_improvement", a.max_improvement}};
+    json << Json{{"models", models}, {"status_counts", counts}, {"aggregate", figures}}.dump(2) << '\n';
     if (!json) throw std::runtime_error("cannot write summary.json");
   }
   ColumnPlot plot;

@@ -87,10 +87,24 @@ struct SummaryRow {
   int landmarks = 0;
 };
 
+/// The collection's figures as the paper reports them (Sec. 5.2).
+struct CollectionAggregate {
+  int models = 0;
+  int ok = 0;                   ///< complete embeddings
+  int proven_1_percent = 0;     ///< final gap <= 1%
+  int proven_5_percent = 0;     ///< final gap <= 5%
+  int best_within_10_s = 0;     ///< final solution found within 10 s
+  int bnb_better = 0;           ///< B&B shorter than every greedy order (by more than 1e-9 relative)
+  double mean_improvement = 0;  ///< over those: (best greedy - B&B) / best greedy
+  double max_improvement = 0;
+};
+CollectionAggregate aggregate(const std::vector<SummaryRow>& rows);
+
 std::vector<SummaryRow> gather_summary(const std::vector<CollectionModel>& models, const std::string& out_dir);
 
-/// summary.csv, summary.json and summary.png (the paper's Fig. 10: per
-/// model every algorithm's cost and the proven lower bound), atomically.
+/// summary.csv, summary.json (rows and aggregate()) and summary.png (the
+/// paper's Fig. 10: per model every algorithm's cost and the proven lower
+/// bound), atomically.
 void write_summary(const std::vector<SummaryRow>& rows, const std::string& out_dir, const std::string& title);
 
 }  // namespace embed::io
