@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <thread>
@@ -52,8 +53,9 @@ Example:
 )";
 
 std::string embed_program() {
-  const auto self = std::filesystem::read_symlink("/proc/self/exe");
-  return (self.parent_path() / "embed").string();
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("embed") : (self.parent_path() / "embed").string();
 }
 
 }  // namespace
@@ -88,6 +90,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kOk : kUsage;
   }
+  std::sort(settings.only.begin(), settings.only.end());
+  settings.only.erase(std::unique(settings.only.begin(), settings.only.end()), settings.only.end());
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   settings.threads_per_job = threads > 0 ? threads : std::max(1, cores / settings.jobs);
   settings.embed_exe = embed_program();
@@ -106,6 +110,13 @@ int main(int argc, char** argv) {
       for (const auto& m : models) std::cout << m.name << '\t' << m.mesh_path << '\t' << m.landmarks_path << '\n';
       return kOk;
     }
+    try {
+      std::filesystem::create_directories(settings.out_dir);
+      if (!std::filesystem::is_directory(settings.out_dir)) throw std::runtime_error("not a directory");
+    } catch (const std::exception& e) {
+      std::cerr << "error: cannot write to --out '" << settings.out_dir << "': " << e.what() << '\n';
+      return kUsage;
+    }
     if (!gather_only) {
       if (!quiet)
         settings.on_finished = [](const embed::io::CollectionModel& m, const embed::io::JobStatus& s, int done,
@@ -118,7 +129,7 @@ int main(int argc, char** argv) {
                             << " already finished\n";
     }
     if (!settings.only.empty()) return kOk;  // each model has its status; the summary tells how it went
-    const auto rows = embed::io::gather_summary(models, settings.out_dir);
+    const auto rows = embed::io::gather_summary(models, settings.out_dir, settings.layout_path);
     embed::io::write_summary(rows, settings.out_dir,
                              "layout " + std::filesystem::path(settings.layout_path).filename().string() + " into " +
                                  std::to_string(models.size()) + " models");

@@ -10,6 +10,7 @@
 #include "embed/jitter_experiment.hpp"
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -114,6 +115,14 @@ int main(int argc, char** argv) {
     const embed::Problem problem = embed::load_problem(problem_options);
     const double load_s = seconds_since(t_start);
     for (const auto& w : problem.warnings) std::cerr << "warning: " << w << '\n';
+    // A step longer than the whole target would walk (nearly) for ever.
+    Eigen::AlignedBox3d box;
+    for (const auto& p : problem.target_soup.points) box.extend(p);
+    if (walk.step_length > box.diagonal().norm()) {
+      std::cerr << "error: --step-length " << walk.step_length << " exceeds the target's bounding-box diagonal ("
+                << box.diagonal().norm() << ")\n";
+      return kUsage;
+    }
 
     const embed::JitterResult result =
         embed::run_jitter_experiment(problem.layout, problem.target, problem.landmarks, options);

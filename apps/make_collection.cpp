@@ -24,9 +24,10 @@ enum ExitCode { kOk = 0, kUsage = 1, kInvalidInput = 2, kInternal = 4 };
 const char* kDescription = R"(Make a synthetic shape collection from one mesh.
 
 Writes --count copies of MESH, each moved by a random smooth deformation of
-space (seeded: a rotation with anisotropic scaling and four Gaussian bumps,
-a diffeomorphism for --strength <= 1, so no copy intersects itself or turns a
-triangle over), with the same connectivity, so the landmarks of MESH
+space (seeded: a rotation with anisotropic scaling and four Gaussian bumps, a
+diffeomorphism of space for --strength <= 1, so on a fine mesh no copy
+intersects itself or turns a triangle over), with the same connectivity, so
+the landmarks of MESH
 correspond on every copy (with --landmark-noise H, each landmark of copies
 1.. walks H random edges from there, like annotations by different hands):
   DIR/models/NAME_K.obj       copy K (K = 0 is MESH itself)
@@ -34,7 +35,8 @@ correspond on every copy (with --landmark-noise H, each landmark of copies
 A layout for the collection comes from `make-layout` on copy 0; then
 `embed-collection --models-dir DIR/models --landmarks-dir DIR/landmarks`.
 
-Exit codes: 0 ok, 1 usage error, 2 invalid input, 4 internal error.
+Exit codes: 0 ok, 1 usage error (also a non-empty DIR/models or DIR/landmarks),
+2 invalid input, 4 internal error.
 )";
 
 }  // namespace
@@ -60,6 +62,15 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kOk : kUsage;
+  }
+  // Leftovers of another collection would join this one unnoticed.
+  for (const char* sub : {"models", "landmarks"}) {
+    std::error_code ec;
+    const auto dir = std::filesystem::path(out_dir) / sub;
+    if (std::filesystem::exists(dir, ec) && !std::filesystem::is_empty(dir, ec)) {
+      std::cerr << "error: " << dir.string() << " is not empty; give a new --out\n";
+      return kUsage;
+    }
   }
   try {
     const embed::PolygonSoup mesh = embed::read_polygon_soup(mesh_path);

@@ -1,6 +1,8 @@
 // make-layout: a layout template from a mesh and its landmarks, by
 // constrained halfedge-collapse decimation (paper Sec. 5.2).
 // Thin by design: parse, call libembed, write.
+#include "embedding_cli.hpp"
+
 #include "embed/errors.hpp"
 #include "embed/io/atomic_output.hpp"
 #include "embed/io/polygon_export.hpp"
@@ -22,9 +24,13 @@ enum ExitCode { kOk = 0, kUsage = 1, kInvalidInput = 2, kInternal = 4 };
 const char* kDescription = R"(Make a layout template from a mesh and its landmarks.
 
 MESH (a manifold triangle mesh: OBJ, OFF, PLY, STL) is decimated by halfedge
-collapses until only the landmark vertices remain; each collapse must keep the
-link condition and turn no triangle over, so the result is a triangle layout
-of the mesh's genus, oriented like the mesh. Layout vertex i is landmark i, so
+collapses until only the landmark vertices remain. Every collapse keeps the
+link condition, so the result is a manifold triangle layout of the mesh's
+genus, oriented like the mesh. While possible, each collapse also leaves the
+changed triangles facing the way the surface does at their corners; when no
+such collapse is left (coarse triangles spanning fingers or ears), the best
+other one is made and counted, and the layout triangles that face against
+the surface are reported. Layout vertex i is landmark i, so
 the same landmark file (or files in the same order on other models) goes with
 it to `embed`, `quadmesh` or `embed-collection`.
 
@@ -60,16 +66,17 @@ int main(int argc, char** argv) {
     std::cerr << "error: --out '" << out_path << "' must name a file\n";
     return kUsage;
   }
+  const auto staged = apps::open_output(out.has_parent_path() ? out.parent_path().string() : ".");
+  if (!staged) return kUsage;
   try {
     const embed::PolygonSoup mesh = embed::read_polygon_soup(mesh_path);
     const embed::SurfaceTopology topology = embed::check_decimation_input(mesh);
     const std::vector<int> landmarks = embed::read_landmarks(landmarks_path, embed::RefinableMesh(mesh));
     const embed::LayoutDecimationResult result = embed::decimate_to_landmarks(mesh, landmarks);
 
-    embed::io::AtomicOutputDir staged(out.has_parent_path() ? out.parent_path() : ".");
-    embed::io::write_obj(staged.file(out.filename().string()).string(),
+    embed::io::write_obj(staged->file(out.filename().string()).string(),
                          {result.layout.points, result.layout.faces, {}, {}});
-    staged.commit();
+    staged->commit();
     if (!quiet) {
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

@@ -3,13 +3,13 @@
 # here: for each, a template layout made from its first model by make-layout,
 # embedded into every model by embed-collection. Prints each collection's
 # aggregate line; docs/BENCHMARKS.md records the results.
-# Usage: scripts/evaluate-collections.sh [OUT_DIR]   (env: TIME_LIMIT=300 JOBS=2 THREADS=1)
+# Usage: scripts/evaluate-collections.sh [OUT_DIR]   (env: TIME_LIMIT=300 JOBS=2 THREADS=1 COUNT=12)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bin="$root/build/bin"
 out=${1:-$root/out/collections}
 data="$root/../shared/data/github-patr-schm-surface-maps/data/meshes"
-time_limit=${TIME_LIMIT:-300} jobs=${JOBS:-2} threads=${THREADS:-1}
+time_limit=${TIME_LIMIT:-300} jobs=${JOBS:-2} threads=${THREADS:-1} count=${COUNT:-12}
 mkdir -p "$out"
 
 # NAME DIR: template from DIR's first model, then the whole collection.
@@ -22,10 +22,12 @@ run() {
   lm=$(ls "$dir/landmarks/$first".* | head -1)
   "$bin/make-layout" "$dir/models/$first".* "$lm" --out "$dir/template.obj" -q
   echo "== $name"
+  local t0=$SECONDS
   "$bin/embed-collection" --layout "$dir/template.obj" --models-dir "$dir/models" --landmarks-dir "$dir/landmarks" \
     --time-limit "$time_limit" --jobs "$jobs" --threads "$threads" --quiet --out "$dir/run" || [ $? -eq 3 ]
   "$bin/embed-collection" --layout "$dir/template.obj" --models-dir "$dir/models" --landmarks-dir "$dir/landmarks" \
     --out "$dir/run" --gather || [ $? -eq 3 ]
+  echo "wall time $((SECONDS - t0)) s"
 }
 
 # A real pair: two models with corresponding landmark files.
@@ -37,23 +39,23 @@ pair() {
 }
 
 c="$out/spot-deformed"
-[ -d "$c/models" ] || "$bin/make-collection" "$data/spot/spot.obj" "$data/spot/spot_shrec07.pinned" --count 12 --seed 1 --out "$c" > /dev/null
-run "spot, 12 smooth deformations, SHREC'07 four-legged landmarks (21)" "$c"
+[ -d "$c/models" ] || "$bin/make-collection" "$data/spot/spot.obj" "$data/spot/spot_shrec07.pinned" --count "$count" --seed 1 --out "$c" > /dev/null
+run "spot, smooth deformations, SHREC'07 four-legged landmarks (21)" "$c"
 
 c="$out/spot-noisy"
-[ -d "$c/models" ] || "$bin/make-collection" "$data/spot/spot.obj" "$data/spot/spot_shrec07.pinned" --count 12 --seed 101 \
+[ -d "$c/models" ] || "$bin/make-collection" "$data/spot/spot.obj" "$data/spot/spot_shrec07.pinned" --count "$count" --seed 101 \
   --landmark-noise 4 --out "$c" > /dev/null
-run "spot, 12 deformations, landmarks moved 4 random edges" "$c"
+run "spot, deformations, landmarks moved 4 random edges" "$c"
 
 c="$out/cat-noisy"
 [ -d "$c/models" ] || "$bin/make-collection" "$data/yang2020/cat_horse/input0.obj" "$data/yang2020/cat_horse/landmarks0.txt" \
-  --count 12 --seed 201 --landmark-noise 4 --out "$c" > /dev/null
-run "cat, 12 deformations, 17 landmarks moved 4 random edges" "$c"
+  --count "$count" --seed 201 --landmark-noise 4 --out "$c" > /dev/null
+run "cat, deformations, 17 landmarks moved 4 random edges" "$c"
 
 c="$out/rabbit-noisy"
 [ -d "$c/models" ] || "$bin/make-collection" "$data/yang2020/rabbit12-15/input0.obj" "$data/yang2020/rabbit12-15/landmarks0.txt" \
-  --count 12 --seed 301 --landmark-noise 4 --out "$c" > /dev/null
-run "rabbit, 12 deformations, 12 landmarks moved 4 random edges" "$c"
+  --count "$count" --seed 301 --landmark-noise 4 --out "$c" > /dev/null
+run "rabbit, deformations, 12 landmarks moved 4 random edges" "$c"
 
 c="$out/cat-horse"
 [ -d "$c/models" ] || pair "$c" a_cat b_horse "$data/yang2020/cat_horse"

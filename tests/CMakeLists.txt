@@ -17,6 +17,7 @@ add_executable(test_embed
   embed/test_polygon_export.cpp
   embed/test_textured_export.cpp
   embed/test_layout_decimation.cpp
+  embed/test_collection.cpp
   embed/test_landmark_walk.cpp
   embed/test_jitter_experiment.cpp
   embed/invariants.cpp

@@ -21,12 +21,15 @@ struct DoubleTraits : OpenMesh::DefaultTraits {
 };
 using DecimationMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
 
-/// Fewest vertices a triangulation of the surface can have: 4 for a sphere,
-/// 3 for a disk, Heawood's bound ceil((7 + sqrt(1 + 48 g)) / 2) for genus g.
+/// Fewest vertices a triangulation of a closed surface can have: 4 for a
+/// sphere, Heawood's bound ceil((7 + sqrt(1 + 48 g)) / 2) for genus g, which
+/// is exact except for genus 2 (10; Jungerman and Ringel 1980). With
+/// boundary, 3 (a disk; other bordered surfaces are left to the decimation).
 int minimum_vertices(const SurfaceTopology& t) {
   if (!t.is_closed()) return 3;
   const int g = t.genus();
   if (g <= 0) return 4;
+  if (g == 2) return 10;
   return static_cast<int>(std::ceil((7 + std::sqrt(1.0 + 48.0 * g)) / 2 - 1e-9));
 }
 
@@ -103,7 +106,7 @@ LayoutDecimationResult decimate_to_landmarks(const PolygonSoup& soup, const std:
   if (static_cast<int>(landmarks.size()) < needed)
     throw InputError(soup.source + ": " + std::to_string(landmarks.size()) + " landmarks are too few: a " +
                      (topology.is_closed() ? "closed surface of genus " + std::to_string(topology.genus())
-                                           : std::string("disk")) +
+                                           : std::string("surface with boundary")) +
                      " needs at least " + std::to_string(needed) + " vertices");
 
   DecimationMesh mesh;

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <thread>
 
 using namespace embed;
 using namespace embed::testing;
@@ -182,6 +183,10 @@ TEST_CASE("make-collection: deformed copies with the same connectivity and landm
   REQUIRE(run_command(exe(MAKE_COLLECTION_EXE) + mesh + " " + ids + " --count 3 --seed 5 --out " + dir.file("d"), dir)
               .exit_code == 0);
   REQUIRE(read_file(dir.file("c/models/ball_2.obj")) == read_file(dir.file("d/models/ball_2.obj")));
+  // A second collection into the same place would mix with the first.
+  const auto again = run_command(exe(MAKE_COLLECTION_EXE) + mesh + " " + ids + " --count 2 --out " + dir.file("c"), dir);
+  REQUIRE(again.exit_code == 1);
+  REQUIRE_THAT(again.output, Contains("is not empty"));
 }
 
 TEST_CASE("embed-collection: a complete summary; bad models fail with their reason, the others succeed",
@@ -240,6 +245,13 @@ TEST_CASE("embed-collection: a killed run resumes without redoing finished model
                              "kill -9 $pid; wait $pid; exit 0)";
   REQUIRE(run_command("bash -c '" + script + "'", dir).exit_code == 0);
   REQUIRE(fs::exists(fs::path(out) / "status" / "a_sphere.json"));
+  // The job that was running died with the run (its command line names its --out).
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    std::ifstream cmdline(entry.path() / "cmdline");
+    std::string text((std::istreambuf_iterator<char>(cmdline)), std::istreambuf_iterator<char>());
+    REQUIRE(text.find(out + "/models/") == std::string::npos);
+  }
   std::map<std::string, std::string> before;
   for (const auto& entry : fs::directory_iterator(fs::path(out) / "status"))
     before[entry.path().filename().string()] = read_file(entry.path());

@@ -163,6 +163,9 @@ TEST_CASE("jitter-experiment: refuses bad input and writes nothing", "[apps]") {
     for (const auto& entry : fs::directory_iterator(dir.path())) REQUIRE(entry.path().filename().string()[0] != '.');
   };
   SECTION("no steps") { refused(c.args() + " --steps 0", 1, "--steps"); }
+  SECTION("a step longer than the target") {
+    refused(c.args() + " --steps 1 --step-length 1e9", 1, "exceeds the target's bounding-box diagonal");
+  }
   SECTION("hops and step length") { refused(c.args() + " --hops 2 --step-length 0.1", 1, "excludes"); }
   SECTION("missing target") { refused("--layout " + c.layout + " " + dir.file("nope.obj"), 2, "nope.obj"); }
   SECTION("landmarks for another layout") {

@@ -577,6 +577,8 @@ TEST_CASE("AtomicOutputDir: commit replaces existing files and keeps others") {
   std::ofstream(destination / "keep.txt") << "keep";
   {
     AtomicOutputDir out(destination);
+    // An existing destination stages inside itself: its parent may not be writable.
+    CHECK(out.file("a.txt").parent_path().parent_path() == destination);
     std::ofstream(out.file("a.txt")) << "new";
     CHECK(read_text((destination / "a.txt").string()) == "old");
     out.commit();
@@ -584,6 +586,7 @@ TEST_CASE("AtomicOutputDir: commit replaces existing files and keeps others") {
   CHECK(read_text((destination / "a.txt").string()) == "new");
   CHECK(read_text((destination / "keep.txt").string()) == "keep");
   CHECK(list_dir(dir.path) == std::vector<std::string>{"out"});
+  CHECK(list_dir(destination) == std::vector<std::string>{"a.txt", "keep.txt"});
 }
 
 TEST_CASE("AtomicOutputDir: destructor without commit leaves nothing behind") {

@@ -134,6 +134,27 @@ TEST_CASE("decimation keeps the genus and the disk boundary", "[decimation]") {
   }
 }
 
+TEST_CASE("where checked collapses run out (a hand's fingertips) the layout is still valid", "[decimation]") {
+  const std::string hand = shared_data("github-patr-schm-surface-maps/data/meshes/hand/hand_plain.obj");
+  if (hand.empty()) {
+    WARN("../shared/data not found; skipping");
+    return;
+  }
+  const PolygonSoup mesh = read_polygon_soup(hand);
+  const RefinableMesh target(mesh);
+  const std::vector<int> landmarks =
+      read_landmarks(shared_data("github-patr-schm-surface-maps/data/meshes/hand/hand_plain.pinned"), target);
+  const LayoutDecimationResult r = decimate_to_landmarks(mesh, landmarks);
+  REQUIRE(r.unoriented_collapses > 0);  // the fallback was needed here
+  REQUIRE(r.layout.points.size() == 5);
+  REQUIRE(r.layout.faces.size() == 6);
+  require_consistently_oriented(r.layout);
+  REQUIRE(validate_layout(r.layout).genus() == 0);
+  const LayoutMesh layout = make_layout_mesh(r.layout);
+  Embedding embedding(layout, target, landmarks);
+  REQUIRE(embed_greedy(embedding, {}).complete);
+}
+
 TEST_CASE("decimation refuses what it cannot do, naming the file", "[decimation]") {
   SECTION("too few landmarks for the genus") {
     const std::string torus = shared_data("synthetic/broken/target_genus1_torus/target.obj");
@@ -144,6 +165,15 @@ TEST_CASE("decimation refuses what it cannot do, naming the file", "[decimation]
     const PolygonSoup mesh = read_polygon_soup(torus);
     REQUIRE_THROWS_WITH(decimate_to_landmarks(mesh, {0, 100, 200, 300, 400, 500}),
                         Contains("target.obj") && Contains("genus 1 needs at least 7 vertices"));
+  }
+  SECTION("landmarks bunched on a torus leave vertices no collapse or flip can remove") {
+    const std::string torus = shared_data("synthetic/broken/target_genus1_torus/target.obj");
+    if (torus.empty()) {
+      WARN("../shared/data not found; skipping");
+      return;
+    }
+    REQUIRE_THROWS_WITH(decimate_to_landmarks(read_polygon_soup(torus), {0, 10, 20, 30, 40, 50, 60, 70}),
+                        Contains("cannot decimate to the 8 landmarks") && Contains("other vertices are left"));
   }
   SECTION("a sphere needs four") {
     const PolygonSoup sphere = shapes::icosphere(4);

@@ -59,20 +59,24 @@ AtomicOutputDir::AtomicOutputDir(fs::path destination) {
   require_directory_or_absent(destination);
   destination_ = destination;
 
-  const fs::path parent = destination_.parent_path();
+  // Stage inside an existing destination (the user may write there but not
+  // in its parent, e.g. a scratch directory handed out by an admin), else
+  // beside it; either way on the destination's filesystem.
+  std::error_code ec;
+  const bool exists = fs::is_directory(destination_, ec);
+  const fs::path parent = exists ? destination_ : destination_.parent_path();
+  const std::string prefix = exists ? ".tmp-" : "." + destination_.filename().string() + ".tmp-";
   fs::create_directories(parent);
   // create_directory fails (returns false) if the name is taken, so the
   // staging directory is ours alone; retry on the unlikely collision.
   for (int attempt = 0; attempt < 100; ++attempt) {
-    fs::path candidate =
-        parent / ("." + destination_.filename().string() + ".tmp-" + unique_suffix());
+    fs::path candidate = parent / (prefix + unique_suffix());
     if (fs::create_directory(candidate)) {
       staging_ = std::move(candidate);
       return;
     }
   }
-  throw std::runtime_error("cannot create a staging directory beside '" + destination_.string() +
-                           "'");
+  throw std::runtime_error("cannot create a staging directory for '" + destination_.string() + "'");
 }
 
 AtomicOutputDir::~AtomicOutputDir() {

@@ -16,7 +16,10 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -44,10 +47,46 @@ std::vector<fs::path> regular_files(const std::string& dir, const std::string& r
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(dir + ": " + role + " directory not found");
   std::vector<fs::path> files;
-  for (const auto& entry : fs::directory_iterator(dir))
-    if (entry.is_regular_file() && entry.path().filename().string()[0] != '.') files.push_back(entry.path());
+  try {
+    for (const auto& entry : fs::directory_iterator(dir))
+      if (entry.is_regular_file() && entry.path().filename().string()[0] != '.') files.push_back(entry.path());
+  } catch (const fs::filesystem_error& e) {
+    throw InputError(dir + ": cannot read the " + role + " directory (" + e.code().message() + ")");
+  }
   std::sort(files.begin(), files.end());
   return files;
+}
+
+bool is_mesh_file(const fs::path& p) {
+  const std::string ext = lower(p.extension().string());
+  return ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl";
+}
+
+/// FNV-1a over a file's bytes (empty path: nothing).
+std::uint64_t hash_file(const std::string& path, std::uint64_t h = 14695981039346656037ull) {
+  if (path.empty()) return h;
+  std::ifstream in(path, std::ios::binary);
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof(buffer)) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) {
+      h ^= static_cast<unsigned char>(buffer[i]);
+      h *= 1099511628211ull;
+    }
+  }
+  return h;
+}
+
+/// What a model's result depends on: the template's and the landmark file's
+/// contents and the model file (path, size, modification time: hashing
+/// every mesh on every rerun would cost more than it protects).
+std::string inputs_fingerprint(const std::string& layout_path, const CollectionModel& model) {
+  std::uint64_t h = hash_file(model.landmarks_path, hash_file(layout_path));
+  std::error_code ec;
+  const auto size = fs::file_size(model.mesh_path, ec);
+  const auto time = fs::last_write_time(model.mesh_path, ec).time_since_epoch().count();
+  std::ostringstream s;
+  s << std::hex << h << '-' << std::dec << size << '-' << time << '-' << model.mesh_path;
+  return s.str();
 }
 
 fs::path status_file(const std::string& out_dir, const std::string& name) {
@@ -70,7 +109,8 @@ void write_job_status(const std::string& out_dir, const std::string& name, const
             {"status", to_string(status.outcome)},
             {"exit_code", status.exit_code},
             {"reason", status.reason},
-            {"wall_s", status.wall_s}};
+            {"wall_s", status.wall_s},
+            {"inputs", status.inputs}};
   AtomicOutputDir staged(fs::path(out_dir) / "status");
   {
     std::ofstream out(staged.file(name + ".json"));
@@ -112,6 +152,7 @@ pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
     // Only async-signal-safe calls between fork and exec.
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(127);  // the parent died before prctl
+    ::setpgid(0, 0);  // so a timeout kills the job's own children too
     ::dup2(log_fd, STDOUT_FILENO);
     ::dup2(log_fd, STDERR_FILENO);
     ::execv(args[0], args.data());
@@ -125,7 +166,8 @@ pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
 JobStatus status_from_wait(int wait_status, bool killed_for_time, double wall_s, const fs::path& log) {
   JobStatus s;
   s.wall_s = wall_s;
-  if (killed_for_time) {
+  // The job may have ended on its own just before the kill.
+  if (killed_for_time && WIFSIGNALED(wait_status) && WTERMSIG(wait_status) == SIGKILL) {
     s.outcome = JobOutcome::Timeout;
     s.reason = "killed after " + std::to_string(static_cast<long>(wall_s)) + " s (hard limit)";
     return s;
@@ -184,8 +226,13 @@ std::optional<JobOutcome> parse_job_outcome(const std::string& name) {
 }
 
 std::vector<CollectionModel> find_collection(const std::string& models_dir, const std::string& landmarks_dir) {
+  const std::vector<fs::path> model_files = regular_files(models_dir, "models");
+  std::error_code ec;
+  // One directory for both: its meshes are the models, not landmark files.
+  const bool shared_dir = fs::equivalent(models_dir, landmarks_dir, ec);
   std::map<std::string, std::string> landmarks;
   for (const auto& f : regular_files(landmarks_dir, "landmarks")) {
+    if (shared_dir && is_mesh_file(f)) continue;
     const std::string stem = f.stem().string();
     if (landmarks.count(stem))
       throw InputError(landmarks_dir + ": two landmark files for model '" + stem + "': " +
@@ -193,13 +240,14 @@ std::vector<CollectionModel> find_collection(const std::string& models_dir, cons
     landmarks[stem] = f.string();
   }
   std::vector<CollectionModel> models;
-  for (const auto& f : regular_files(models_dir, "models")) {
-    const std::string ext = lower(f.extension().string());
-    if (ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".stl") continue;
+  std::map<std::string, std::string> file_of;
+  for (const auto& f : model_files) {
+    if (!is_mesh_file(f)) continue;
     const std::string stem = f.stem().string();
-    if (!models.empty() && models.back().name == stem)
-      throw InputError(models_dir + ": two models named '" + stem + "' (" + fs::path(models.back().mesh_path).filename().string() +
-                       ", " + f.filename().string() + ")");
+    if (file_of.count(stem))
+      throw InputError(models_dir + ": two models named '" + stem + "' (" + file_of[stem] + ", " +
+                       f.filename().string() + ")");
+    file_of[stem] = f.filename().string();
     models.push_back({stem, f.string(), landmarks.count(stem) ? landmarks[stem] : std::string()});
   }
   if (models.empty()) throw InputError(models_dir + ": no mesh files (.obj .off .ply .stl)");
@@ -218,28 +266,39 @@ std::optional<JobStatus> read_job_status(const std::string& out_dir, const std::
     s.exit_code = j.at("exit_code").get<int>();
     s.reason = j.at("reason").get<std::string>();
     s.wall_s = j.at("wall_s").get<double>();
+    s.inputs = j.value("inputs", std::string());
     return s;
   } catch (const std::exception&) {
     return std::nullopt;  // unreadable: not finished, so it runs again
   }
 }
 
+bool is_finished(const CollectionModel& model, const CollectionSettings& settings) {
+  const auto status = read_job_status(settings.out_dir, model.name);
+  return status && status->inputs == inputs_fingerprint(settings.layout_path, model) &&
+         !(settings.retry_failed && status->outcome != JobOutcome::Ok);
+}
+
 int run_collection(const std::vector<CollectionModel>& models, const CollectionSettings& settings) {
+  // Inherited "ignore" (daemons, some schedulers) would make waitpid fail
+  // with ECHILD and the jobs' ends go unseen.
+  ::signal(SIGCHLD, SIG_DFL);
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < models.size(); ++i) {
     if (!settings.only.empty() &&
         std::find(settings.only.begin(), settings.only.end(), models[i].name) == settings.only.end())
       continue;
-    const auto status = read_job_status(settings.out_dir, models[i].name);
-    if (status && !(settings.retry_failed && status->outcome != JobOutcome::Ok)) continue;
-    todo.push_back(i);
+    if (!is_finished(models[i], settings)) todo.push_back(i);
   }
   fs::create_directories(fs::path(settings.out_dir) / "logs");
   fs::create_directories(fs::path(settings.out_dir) / "models");
-  const double hard_limit_s = 1.5 * settings.time_limit_s + 60;
+  fs::create_directories(fs::path(settings.out_dir) / "status");
+  const double hard_limit_s =
+      settings.kill_after_s > 0 ? settings.kill_after_s : 1.5 * settings.time_limit_s + 60;
   int done = 0;
   const int total = static_cast<int>(todo.size());
-  auto finish = [&](std::size_t model, const JobStatus& status) {
+  auto finish = [&](std::size_t model, JobStatus status) {
+    status.inputs = inputs_fingerprint(settings.layout_path, models[model]);
     write_job_status(settings.out_dir, models[model].name, status);
     ++done;
     if (settings.on_finished) settings.on_finished(models[model], status, done, total);
@@ -251,6 +310,8 @@ int run_collection(const std::vector<CollectionModel>& models, const CollectionS
     while (next < todo.size() && static_cast<int>(running.size()) < std::max(1, settings.jobs)) {
       const std::size_t m = todo[next++];
       const CollectionModel& model = models[m];
+      // An old status (a retried or changed model) must not outlive its outputs.
+      fs::remove(status_file(settings.out_dir, model.name));
       remove_partial_outputs(settings.out_dir, model.name);
       if (model.landmarks_path.empty()) {
         JobStatus s;
@@ -276,6 +337,16 @@ int run_collection(const std::vector<CollectionModel>& models, const CollectionS
       int wait_status = 0;
       const pid_t r = ::waitpid(it->pid, &wait_status, WNOHANG);
       const double wall = std::chrono::duration<double>(Clock::now() - it->start).count();
+      if (r < 0 && errno != EINTR) {
+        JobStatus lost;
+        lost.reason = std::string("lost track of the job: ") + std::strerror(errno);
+        lost.wall_s = wall;
+        ::kill(-it->pid, SIGKILL);
+        finish(it->model, lost);
+        it = running.erase(it);
+        reaped = true;
+        continue;
+      }
       if (r == it->pid) {
         const auto log = fs::path(settings.out_dir) / "logs" / (models[it->model].name + ".log");
         finish(it->model, status_from_wait(wait_status, it->killed, wall, log));
@@ -284,7 +355,8 @@ int run_collection(const std::vector<CollectionModel>& models, const CollectionS
         continue;
       }
       if (!it->killed && wall > hard_limit_s) {
-        ::kill(it->pid, SIGKILL);
+        ::kill(-it->pid, SIGKILL);  // the job's process group
+        ::kill(it->pid, SIGKILL);   // in case it died before setpgid
         it->killed = true;
       }
       ++it;
@@ -294,13 +366,14 @@ int run_collection(const std::vector<CollectionModel>& models, const CollectionS
   return total;
 }
 
-std::vector<SummaryRow> gather_summary(const std::vector<CollectionModel>& models, const std::string& out_dir) {
+std::vector<SummaryRow> gather_summary(const std::vector<CollectionModel>& models, const std::string& out_dir,
+                                       const std::string& layout_path) {
   std::vector<SummaryRow> rows;
   for (const auto& model : models) {
     SummaryRow row;
     row.name = model.name;
     const auto status = read_job_status(out_dir, model.name);
-    if (!status) {
+    if (!status || status->inputs != inputs_fingerprint(layout_path, model)) {
       row.status = "pending";
       rows.push_back(row);
       continue;

@@ -15,8 +15,9 @@ namespace embed::io {
 /// Files already in the destination that were not staged are left alone.
 class AtomicOutputDir {
 public:
-  /// Creates a fresh staging directory beside `destination` (same filesystem),
-  /// named "." + destination name + ".tmp-" + unique suffix; creates the
+  /// Creates a fresh staging directory on the destination's filesystem:
+  /// inside `destination` if it exists (".tmp-" + unique suffix), else
+  /// beside it ("." + destination name + ".tmp-" + suffix), creating the
   /// parent directories if needed. Throws std::runtime_error if `destination`
   /// exists and is not a directory, std::filesystem::filesystem_error if the
   /// staging directory cannot be created.

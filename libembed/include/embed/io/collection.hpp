@@ -47,6 +47,9 @@ struct JobStatus {
   int exit_code = -1;   ///< -1 when killed
   std::string reason;   ///< first error line of the log, or why it was not run
   double wall_s = 0;
+  /// Fingerprint of the template, landmark file and model the job ran on;
+  /// a status whose inputs changed since does not count as finished.
+  std::string inputs;
 };
 
 struct CollectionSettings {
@@ -58,16 +61,21 @@ struct CollectionSettings {
   int jobs = 1;              ///< models at once
   int threads_per_job = 1;   ///< embed --threads
   bool retry_failed = false;  ///< rerun models whose status is not Ok
+  /// Kill a job after this many seconds; <= 0: 1.5 * time_limit_s + 60.
+  double kill_after_s = 0;
   /// Only these models (by name); empty = all.
   std::vector<std::string> only;
   /// Called from the calling thread after each job.
   std::function<void(const CollectionModel&, const JobStatus&, int done, int total)> on_finished;
 };
 
-/// Runs the unfinished models' jobs (at most `jobs` processes at once);
-/// each job's process dies with this one (so a killed run leaves no strays,
-/// and its model counts as unfinished). A job is killed after
-/// 1.5 * time_limit_s + 60 s. Returns how many jobs ran.
+/// Runs the unfinished models' jobs (at most `jobs` processes at once). A
+/// model is finished when its status exists and was made from the same
+/// template, landmark file and model file (changed settings such as the
+/// time limit do not count: use a new out_dir or retry_failed). Each job's
+/// process dies with this one (so a killed run leaves no strays, and its
+/// model counts as unfinished); a job past kill_after_s is killed with its
+/// process group. Returns how many jobs ran.
 int run_collection(const std::vector<CollectionModel>& models, const CollectionSettings& settings);
 
 /// The status of a finished model, or nullopt.
@@ -100,7 +108,9 @@ struct CollectionAggregate {
 };
 CollectionAggregate aggregate(const std::vector<SummaryRow>& rows);
 
-std::vector<SummaryRow> gather_summary(const std::vector<CollectionModel>& models, const std::string& out_dir);
+/// Models without a current status (none, or made from other inputs) are "pending".
+std::vector<SummaryRow> gather_summary(const std::vector<CollectionModel>& models, const std::string& out_dir,
+                                       const std::string& layout_path);
 
 /// summary.csv, summary.json (rows and aggregate()) and summary.png (the
 /// paper's Fig. 10: per model every algorithm's cost and the proven lower
