@@ -130,9 +130,13 @@ int main(int argc, char** argv) {
     }
     if (!settings.only.empty()) return kOk;  // each model has its status; the summary tells how it went
     const auto rows = embed::io::gather_summary(models, settings.out_dir, settings.layout_path);
+    // Name the collection by its folder: "spots/models" says more than "models".
+    auto models_path = std::filesystem::absolute(models_dir).lexically_normal();
+    if (!models_path.has_filename()) models_path = models_path.parent_path();
+    const std::string collection = (models_path.parent_path().filename() / models_path.filename()).string();
     embed::io::write_summary(rows, settings.out_dir,
-                             "layout " + std::filesystem::path(settings.layout_path).filename().string() + " into " +
-                                 std::to_string(models.size()) + " models");
+                             std::filesystem::path(settings.layout_path).filename().string() + " into the " +
+                                 std::to_string(models.size()) + " models of " + collection);
     const auto a = embed::io::aggregate(rows);
     if (!quiet) {
       auto percent = [&](int n) { return std::to_string(rows.empty() ? 0 : (100 * n + a.models / 2) / a.models) + "%"; };
