@@ -111,8 +111,11 @@ TEST_CASE("collection: jobs are seen to end even when SIGCHLD was inherited as i
   const std::string exe = fake_embed(dir, "embed", "exit 0");
   ::signal(SIGCHLD, SIG_IGN);
   const int ran = run_collection(c.list, c.settings(exe));
+  struct sigaction after {};
+  ::sigaction(SIGCHLD, nullptr, &after);
   ::signal(SIGCHLD, SIG_DFL);
   REQUIRE(ran == 2);
+  REQUIRE(after.sa_handler == SIG_IGN);  // the caller's setting is back
   REQUIRE(read_job_status(c.out, "m2").value().outcome == JobOutcome::Ok);
 }
 

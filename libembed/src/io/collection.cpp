@@ -281,8 +281,17 @@ bool is_finished(const CollectionModel& model, const CollectionSettings& setting
 
 int run_collection(const std::vector<CollectionModel>& models, const CollectionSettings& settings) {
   // Inherited "ignore" (daemons, some schedulers) would make waitpid fail
-  // with ECHILD and the jobs' ends go unseen.
-  ::signal(SIGCHLD, SIG_DFL);
+  // with ECHILD and the jobs' ends go unseen; the caller's setting comes back after.
+  struct DefaultSigchld {
+    struct sigaction saved {};
+    DefaultSigchld() {
+      struct sigaction dfl {};
+      dfl.sa_handler = SIG_DFL;
+      sigemptyset(&dfl.sa_mask);
+      ::sigaction(SIGCHLD, &dfl, &saved);
+    }
+    ~DefaultSigchld() { ::sigaction(SIGCHLD, &saved, nullptr); }
+  } default_sigchld;
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < models.size(); ++i) {
     if (!settings.only.empty() &&
