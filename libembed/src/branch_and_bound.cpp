@@ -40,6 +40,7 @@ struct SearchState {
   int live_children = 0;  ///< children queued or not yet released
   bool expanded = false;
   bool released = false;
+  bool over_threshold = false;  ///< a child found to reach the pruning threshold: recorded, not queued
 };
 
 struct Solution {
@@ -166,14 +167,12 @@ void parallel_for(std::vector<Worker>& workers, size_t n, Fn fn) {
   for (auto& t : pool) t.join();
 }
 
-/// A child being made: the edge, its hash and the candidates its insertion
-/// made stale, with their recomputed paths.
+/// A child to make: its parent's index in the expanded batch, the edge to
+/// insert and the hash of the resulting embedding.
 struct ChildDraft {
-  size_t source;  ///< index of the parent in the expanded batch
+  size_t source;
   int l_edge;
   std::uint64_t hash;
-  std::vector<int> stale;
-  std::vector<std::optional<VirtualPath>> fresh;
 };
 
 class BranchAndBound {
@@ -189,8 +188,8 @@ private:
   void run_greedy();
   void make_root(Worker& worker);
   std::vector<Expansion> expand(std::vector<Worker>& workers, const std::vector<int>& batch) const;
-  void finish_child(Worker& worker, int parent, const CandidatePaths& parent_candidates, const ChildDraft& draft,
-                    Expansion& out) const;
+  void make_child(Worker& worker, int parent, const CandidatePaths& parent_candidates, const ChildDraft& draft,
+                  Expansion& out) const;
   std::optional<Solution> complete_with_candidates(Worker& worker, CandidatePaths candidates) const;
   void offer(Solution solution, const std::string& from);
   void push(SearchState state);
@@ -274,32 +273,63 @@ std::optional<Solution> BranchAndBound::complete_with_candidates(Worker& worker,
   return solution;
 }
 
-void BranchAndBound::finish_child(Worker& worker, int parent, const CandidatePaths& parent_candidates,
-                                  const ChildDraft& draft, Expansion& out) const {
+void BranchAndBound::make_child(Worker& worker, int parent, const CandidatePaths& parent_candidates,
+                                const ChildDraft& draft, Expansion& out) const {
   const int l_e = draft.l_edge;
   const VirtualPath& path = *parent_candidates.paths[l_e];
   worker.move_to_child(parent, l_e, path);
   Embedding& e = worker.embedding();
-  CandidatePaths candidates = parent_candidates;
-  candidates.paths[l_e].reset();
-  for (size_t k = 0; k < draft.stale.size(); ++k) {
-    candidates.paths[draft.stale[k]] = draft.fresh[k];
-    candidates.blocked[draft.stale[k]] = !draft.fresh[k];
-  }
-  if (candidates.any_blocked()) return;  // dead end (Sec. 4.3)
   SearchState child;
   child.parent = parent;
   child.l_edge = l_e;
   child.depth = states_[parent].depth + 1;
   child.path = path;
   child.hash = draft.hash;
+  // The candidates this insertion made invalid are traced again. Until they
+  // are, the straight line between its landmarks bounds each from below, so
+  // `bound` is a lower bound of the child's all along; a search only has to
+  // tell whether the child stays under the pruning threshold, and a child
+  // that does not is pruned with the bound reached (as push() would).
+  const bool with_candidates = settings_.lower_bound == LowerBoundKind::EmbeddedPlusCandidates;
+  const double threshold = (1 - settings_.gap) * upper_bound_;
+  CandidatePaths candidates = parent_candidates;
+  candidates.paths[l_e].reset();
+  const std::vector<int> stale = stale_candidates(e, candidates, l_e);
+  auto straight = [&](int x) {
+    const auto h = e.layout().halfedge_handle(e.layout().edge_handle(x), 0);
+    return (e.mesh().position(e.landmark(e.layout().from_vertex_handle(h).idx())) -
+            e.mesh().position(e.landmark(e.layout().to_vertex_handle(h).idx())))
+        .norm();
+  };
+  for (int x : stale) candidates.paths[x].reset();
+  double bound = e.cost();
+  if (with_candidates) {
+    bound += candidates.total_length();
+    for (int x : stale) bound += straight(x);
+  }
+  auto prune = [&](double lower_bound) {
+    // Kept as a state so that push() records its hash and bound.
+    child.lower_bound = std::max(states_[parent].lower_bound, lower_bound);
+    child.over_threshold = true;
+    child.path = VirtualPath();
+    out.children.push_back(std::move(child));
+  };
+  for (int x : stale) {
+    if (bound >= threshold) return prune(bound);
+    const double others = with_candidates ? bound - straight(x) : bound;
+    auto fresh = worker.search().shortest_path(e, x, nullptr, with_candidates ? threshold - others : kInfinity);
+    if (!fresh) {
+      if (worker.search().last_lower_bound() == kInfinity) return;  // dead end (Sec. 4.3)
+      return prune(others + worker.search().last_lower_bound());
+    }
+    if (with_candidates) bound = others + fresh->length;
+    child.candidate_updates.push_back({x, fresh});
+    candidates.paths[x] = std::move(fresh);
+  }
   // A child's bound is at least its parent's: insertions only remove
   // options. (Refinement can shorten a recomputed candidate by a hair; the
   // parent's bound is kept then, as branch-and-bound bounds are inherited.)
-  child.lower_bound = std::max(states_[parent].lower_bound,
-                               e.cost() + (settings_.lower_bound == LowerBoundKind::EmbeddedPlusCandidates
-                                               ? candidates.total_length()
-                                               : 0.0));
+  child.lower_bound = std::max(states_[parent].lower_bound, bound);
   const int remaining = e.num_layout_edges() - e.num_embedded();
   const int conflicting = find_conflicts(e, candidates).num_conflicting();
   if (remaining == 0 || (settings_.delay_nonconflicting && conflicting == 0)) {
@@ -309,7 +339,6 @@ void BranchAndBound::finish_child(Worker& worker, int parent, const CandidatePat
   const int branching = settings_.delay_nonconflicting ? conflicting : remaining;
   child.priority = settings_.priority == SearchPriority::ConflictsTimesLowerBound ? branching * child.lower_bound
                                                                                   : child.lower_bound;
-  for (size_t k = 0; k < draft.stale.size(); ++k) child.candidate_updates.push_back({draft.stale[k], draft.fresh[k]});
   out.children.push_back(std::move(child));
 }
 
@@ -333,34 +362,17 @@ std::vector<Expansion> BranchAndBound::expand(std::vector<Worker>& workers, cons
         ++out[b].duplicates;
         continue;
       }
-      drafts_of[b].push_back({b, l_e, hash, {}, {}});
+      drafts_of[b].push_back({b, l_e, hash});
     }
   });
   std::vector<ChildDraft> drafts;
   for (auto& d : drafts_of) drafts.insert(drafts.end(), d.begin(), d.end());
-  auto at_child = [&](Worker& w, const ChildDraft& d) {
-    w.move_to_child(batch[d.source], d.l_edge, *candidates[d.source].paths[d.l_edge]);
-  };
-  // Which candidates each child makes stale.
-  parallel_for(workers, drafts.size(), [&](Worker& w, size_t i) {
-    ChildDraft& d = drafts[i];
-    at_child(w, d);
-    d.stale = stale_candidates(w.embedding(), candidates[d.source], d.l_edge);
-    d.fresh.resize(d.stale.size());
-  });
-  // The searches of all children together, spread over the workers: one
-  // state's children alone are too few and too uneven to share out.
-  std::vector<std::pair<size_t, size_t>> searches;
-  for (size_t c = 0; c < drafts.size(); ++c)
-    for (size_t k = 0; k < drafts[c].stale.size(); ++k) searches.push_back({c, k});
-  parallel_for(workers, searches.size(), [&](Worker& w, size_t i) {
-    ChildDraft& d = drafts[searches[i].first];
-    at_child(w, d);
-    d.fresh[searches[i].second] = w.search().shortest_path(w.embedding(), d.stale[searches[i].second]);
-  });
+  // The children of all states together, spread over the workers: one
+  // state's children alone are too few and too uneven to share out. A
+  // child's searches run in turn, as each tightens the next one's budget.
   std::vector<Expansion> per_child(drafts.size());
   parallel_for(workers, drafts.size(), [&](Worker& w, size_t i) {
-    finish_child(w, batch[drafts[i].source], candidates[drafts[i].source], drafts[i], per_child[i]);
+    make_child(w, batch[drafts[i].source], candidates[drafts[i].source], drafts[i], per_child[i]);
   });
   for (size_t i = 0; i < drafts.size(); ++i) {
     Expansion& e = out[drafts[i].source];
@@ -398,7 +410,7 @@ void BranchAndBound::push(SearchState state) {
     ++result_.duplicates_skipped;
     return;
   }
-  if (state.lower_bound >= (1 - settings_.gap) * upper_bound_) {
+  if (state.over_threshold || state.lower_bound >= (1 - settings_.gap) * upper_bound_) {
     if (state.lower_bound < upper_bound_) pruned_lower_bound_ = std::min(pruned_lower_bound_, state.lower_bound);
     return;
   }

@@ -1,6 +1,7 @@
 #include "embed/path_search.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <functional>
 #include <limits>
 
@@ -12,18 +13,24 @@ bool contains(const std::vector<int>& v, int x) {
 }
 }  // namespace
 
-std::optional<VirtualPath> PathSearch::shortest_path(const Embedding& embedding, int l_e,
-                                                     StepWeight* weight) {
-  auto path = search(embedding, l_e, weight);
+std::optional<VirtualPath> PathSearch::shortest_path(const Embedding& embedding, int l_e, StepWeight* weight,
+                                                     double max_length) {
+  // A* estimates bound the Euclidean length only in the Euclidean metric.
+  assert(!weight || max_length == std::numeric_limits<double>::infinity());
+  auto path = search(embedding, l_e, weight, max_length);
   // A non-Euclidean metric can make a path cross itself inside a triangle
   // (the triangle inequality no longer holds); fall back to the Euclidean
   // path, which cannot.
-  if (path && weight && embedding.crosses_itself(*path)) path = search(embedding, l_e, nullptr);
-  if (path && embedding.crosses_itself(*path)) return std::nullopt;
+  if (path && weight && embedding.crosses_itself(*path)) path = search(embedding, l_e, nullptr, max_length);
+  if (path && embedding.crosses_itself(*path)) {
+    last_lower_bound_ = std::numeric_limits<double>::infinity();
+    return std::nullopt;
+  }
   return path;
 }
 
-std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_e, StepWeight* weight) {
+std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_e, StepWeight* weight,
+                                              double max_length) {
   const LayoutMesh& layout = embedding.layout();
   const RefinableMesh& mesh = embedding.mesh();
   const auto l_h = layout.halfedge_handle(layout.edge_handle(l_e), 0);
@@ -71,9 +78,16 @@ std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_
 
   while (!heap_.empty()) {
     std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
-    const int u = heap_.back().node;
+    const HeapEntry top = heap_.back();
     heap_.pop_back();
+    const int u = top.node;
     if (nodes_[u].closed == query_) continue;
+    // The estimate is admissible and consistent, so popped estimates never
+    // decrease: every path not found yet is at least this long.
+    if (top.f > max_length) {
+      last_lower_bound_ = top.f;
+      return std::nullopt;
+    }
     nodes_[u].closed = query_;
     ++settled_;
     if (u == goal) {
@@ -83,6 +97,7 @@ std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_
       for (size_t i = 0; i + 1 < path.nodes.size(); ++i)
         path.length += (embedding.node_position(path.nodes[i + 1]) -
                         embedding.node_position(path.nodes[i])).norm();
+      last_lower_bound_ = path.length;
       return path;
     }
     const Eigen::Vector3d u_pos = embedding.node_position(u);
@@ -108,6 +123,7 @@ std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_
       }
     }
   }
+  last_lower_bound_ = std::numeric_limits<double>::infinity();
   return std::nullopt;
 }
 

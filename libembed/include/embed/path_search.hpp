@@ -5,6 +5,7 @@
 // timestamped, so a query only touches what it explores.
 #include "embed/embedding.hpp"
 
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -24,14 +25,22 @@ public:
   /// Shortest valid path for unembedded layout edge l_e in the current
   /// state, or nullopt if it is blocked. `weight` (optional) changes the
   /// metric; the returned length is always the Euclidean length.
-  std::optional<VirtualPath> shortest_path(const Embedding& embedding, int l_e,
-                                           StepWeight* weight = nullptr);
+  /// With `max_length` (Euclidean metric only) the search gives up, with
+  /// nullopt, once every valid path is known to be longer: a caller that
+  /// prunes on length need not flood the mesh to learn an exact value.
+  std::optional<VirtualPath> shortest_path(const Embedding& embedding, int l_e, StepWeight* weight = nullptr,
+                                           double max_length = std::numeric_limits<double>::infinity());
+
+  /// Lower bound on the length of any valid path of the last query's edge:
+  /// the path's length if one was found, infinity if the edge is blocked,
+  /// otherwise (over max_length) the least A* estimate left in the queue.
+  double last_lower_bound() const { return last_lower_bound_; }
 
   /// Number of nodes settled by all queries so far (a work measure).
   long long settled_nodes() const { return settled_; }
 
 private:
-  std::optional<VirtualPath> search(const Embedding& embedding, int l_e, StepWeight* weight);
+  std::optional<VirtualPath> search(const Embedding& embedding, int l_e, StepWeight* weight, double max_length);
   struct HeapEntry {
     double f;
     int node;
@@ -49,6 +58,7 @@ private:
   std::vector<HeapEntry> heap_;
   unsigned query_ = 0;
   long long settled_ = 0;
+  double last_lower_bound_ = 0;
 };
 
 }  // namespace embed
