@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cassert>
-#include <functional>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 namespace embed {
@@ -29,6 +30,57 @@ std::optional<VirtualPath> PathSearch::shortest_path(const Embedding& embedding,
   return path;
 }
 
+// A radix heap (Ahuja et al. 1990): A* with a consistent estimate pops
+// nondecreasing f, so an entry is kept in the bucket of the highest bit in
+// which its f differs from the last popped one (non-negative doubles order
+// as their bit patterns). Each entry moves down at most 64 times, with no
+// comparisons between entries except the search for a minimum in the one
+// bucket that is split. Pops come in the same (f, node) order as from any
+// heap; an f below the last popped one (by rounding) waits in bucket 0.
+namespace {
+std::uint64_t key_bits(double f) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &f, sizeof(bits));
+  return bits;
+}
+}  // namespace
+
+void PathSearch::Queue::clear() {
+  for (auto& b : buckets_) b.clear();
+  last_ = 0;
+  size_ = 0;
+}
+
+void PathSearch::Queue::push(Entry x) {
+  buckets_[bucket(x.f)].push_back(x);
+  ++size_;
+}
+
+int PathSearch::Queue::bucket(double f) const {
+  const std::uint64_t diff = key_bits(std::max(f, last_)) ^ key_bits(last_);
+  return diff == 0 ? 0 : 64 - __builtin_clzll(diff);
+}
+
+PathSearch::Queue::Entry PathSearch::Queue::pop() {
+  if (buckets_[0].empty()) {
+    int i = 1;
+    while (buckets_[i].empty()) ++i;
+    std::vector<Entry>& from = buckets_[i];
+    last_ = std::min_element(from.begin(), from.end(), [](const Entry& a, const Entry& b) { return a.f < b.f; })->f;
+    for (const Entry& x : from) buckets_[bucket(x.f)].push_back(x);
+    from.clear();
+  }
+  std::vector<Entry>& b = buckets_[0];
+  auto least = std::min_element(b.begin(), b.end(), [](const Entry& x, const Entry& y) {
+    return x.f < y.f || (x.f == y.f && x.node < y.node);
+  });
+  const Entry top = *least;
+  *least = b.back();
+  b.pop_back();
+  --size_;
+  return top;
+}
+
 std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_e, StepWeight* weight,
                                               double max_length) {
   const LayoutMesh& layout = embedding.layout();
@@ -49,37 +101,43 @@ std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_
     query_ = 1;
   }
   const Eigen::Vector3d goal_pos = mesh.position(t_t);
-  heap_.clear();
-  auto push = [&](int node, const Eigen::Vector3d& pos, double g, int parent) {
+  queue_.clear();
+  // A node's position and estimate are computed when the query first
+  // reaches it and reused for its later relaxations.
+  auto reach = [&](int node) -> NodeState& {
     NodeState& n = nodes_[node];
+    if (n.reached != query_) {
+      n.reached = query_;
+      n.pos = embedding.node_position(node);
+      n.h = (n.pos - goal_pos).norm();
+      n.dist = std::numeric_limits<double>::infinity();
+    }
+    return n;
+  };
+  auto push = [&](int node, NodeState& n, double g, int parent) {
     n.dist = g;
     n.parent = parent;
-    n.reached = query_;
-    heap_.push_back({g + (pos - goal_pos).norm(), node});
-    std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+    queue_.push({g + n.h, node});
   };
-  push(source, mesh.position(t_s), 0.0, -1);
+  push(source, reach(source), 0.0, -1);
 
-  auto relax = [&](int u, const Eigen::Vector3d& u_pos, int w) {
+  auto relax = [&](int u, const NodeState& nu, int w) {
+    if (nodes_[w].closed == query_) return;
     if (w == goal) {
       if (!contains(arrive_through, u)) return;
     } else if (!embedding.is_node_free(w)) {
       return;
     }
     if (u == source && !contains(leave_through, w)) return;
-    const NodeState& n = nodes_[w];
-    if (n.closed == query_) return;
-    const Eigen::Vector3d w_pos = embedding.node_position(w);
-    double step = (w_pos - u_pos).norm();
+    NodeState& n = reach(w);
+    double step = (n.pos - nu.pos).norm();
     if (weight) step *= weight->factor(embedding, w, t_s, t_t);
-    const double g = nodes_[u].dist + step;
-    if (n.reached != query_ || g < n.dist) push(w, w_pos, g, u);
+    const double g = nu.dist + step;
+    if (g < n.dist) push(w, n, g, u);
   };
 
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
-    const HeapEntry top = heap_.back();
-    heap_.pop_back();
+  while (!queue_.empty()) {
+    const Queue::Entry top = queue_.pop();
     const int u = top.node;
     if (nodes_[u].closed == query_) continue;
     // The estimate is admissible and consistent, so popped estimates never
@@ -100,16 +158,16 @@ std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_
       last_lower_bound_ = path.length;
       return path;
     }
-    const Eigen::Vector3d u_pos = embedding.node_position(u);
+    const NodeState& nu = nodes_[u];
     const int i = VirtualNode::index(u);
     if (VirtualNode::is_vertex(u)) {
       const int start = mesh.out_halfedge(i);
       int h = start;
       do {
         if (embedding.path_on_edge(RefinableMesh::edge_of(h)) == -1)
-          relax(u, u_pos, VirtualNode::of_vertex(mesh.to_vertex(h)));
+          relax(u, nu, VirtualNode::of_vertex(mesh.to_vertex(h)));
         if (!mesh.is_boundary_halfedge(h))
-          relax(u, u_pos, VirtualNode::of_edge(RefinableMesh::edge_of(mesh.next(h))));
+          relax(u, nu, VirtualNode::of_edge(RefinableMesh::edge_of(mesh.next(h))));
         h = mesh.cw_rotated(h);
       } while (h != start);
     } else {
@@ -117,9 +175,9 @@ std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_
         const int h = RefinableMesh::halfedge_of(i, side);
         if (mesh.is_boundary_halfedge(h)) continue;
         const int n = mesh.next(h), p = mesh.prev(h);
-        relax(u, u_pos, VirtualNode::of_vertex(mesh.to_vertex(n)));
-        relax(u, u_pos, VirtualNode::of_edge(RefinableMesh::edge_of(n)));
-        relax(u, u_pos, VirtualNode::of_edge(RefinableMesh::edge_of(p)));
+        relax(u, nu, VirtualNode::of_vertex(mesh.to_vertex(n)));
+        relax(u, nu, VirtualNode::of_edge(RefinableMesh::edge_of(n)));
+        relax(u, nu, VirtualNode::of_edge(RefinableMesh::edge_of(p)));
       }
     }
   }

@@ -5,6 +5,7 @@
 // timestamped, so a query only touches what it explores.
 #include "embed/embedding.hpp"
 
+#include <array>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -41,21 +42,36 @@ public:
 
 private:
   std::optional<VirtualPath> search(const Embedding& embedding, int l_e, StepWeight* weight, double max_length);
-  struct HeapEntry {
-    double f;
-    int node;
-    bool operator>(const HeapEntry& o) const { return f > o.f || (f == o.f && node > o.node); }
+  /// Priority queue of (f, node) for monotone pops (see path_search.cpp).
+  class Queue {
+  public:
+    struct Entry {
+      double f;
+      int node;
+    };
+    void clear();
+    bool empty() const { return size_ == 0; }
+    void push(Entry x);
+    Entry pop();
+
+  private:
+    int bucket(double f) const;
+    std::array<std::vector<Entry>, 65> buckets_;
+    double last_ = 0;
+    std::size_t size_ = 0;
   };
   /// Search state of one virtual node, valid for the query whose number the
   /// stamps hold (so nothing is cleared between queries). One struct per
   /// node keeps a relaxation to one cache line.
-  struct NodeState {
+  struct alignas(64) NodeState {
+    Eigen::Vector3d pos = Eigen::Vector3d::Zero();
+    double h = 0;  ///< straight-line distance to the goal
     double dist = 0;
     int parent = -1;
     unsigned reached = 0, closed = 0;
   };
   std::vector<NodeState> nodes_;
-  std::vector<HeapEntry> heap_;
+  Queue queue_;
   unsigned query_ = 0;
   long long settled_ = 0;
   double last_lower_bound_ = 0;
