@@ -2,8 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
-#include <cstdint>
-#include <cstring>
+#include <cmath>
 #include <limits>
 
 namespace embed {
@@ -30,47 +29,32 @@ std::optional<VirtualPath> PathSearch::shortest_path(const Embedding& embedding,
   return path;
 }
 
-// A radix heap (Ahuja et al. 1990): A* with a consistent estimate pops
-// nondecreasing f, so an entry is kept in the bucket of the highest bit in
-// which its f differs from the last popped one (non-negative doubles order
-// as their bit patterns). Each entry moves down at most 64 times, with no
-// comparisons between entries except the search for a minimum in the one
-// bucket that is split. Pops come in the same (f, node) order as from any
-// heap; an f below the last popped one (by rounding) waits in bucket 0.
-namespace {
-std::uint64_t key_bits(double f) {
-  std::uint64_t bits;
-  std::memcpy(&bits, &f, sizeof(bits));
-  return bits;
-}
-}  // namespace
-
-void PathSearch::Queue::clear() {
-  for (auto& b : buckets_) b.clear();
-  last_ = 0;
+// A bucket queue: A* with a consistent estimate pops nondecreasing f, so
+// entries are binned by f in steps of a small fraction of the start's
+// estimate and only the current bin is searched for its least (f, node).
+// Binning is monotone in f, so pops come in the same order as from a heap;
+// an f below the current bin (by rounding) joins the current bin.
+void PathSearch::Queue::reset(double f0) {
+  for (int k = current_; k <= used_; ++k) buckets_[k].clear();
+  f0_ = f0;
+  width_ = std::max(f0, std::numeric_limits<double>::min()) / kBucketsPerStart;
+  current_ = 0;
+  used_ = -1;
   size_ = 0;
 }
 
 void PathSearch::Queue::push(Entry x) {
-  buckets_[bucket(x.f)].push_back(x);
+  const double k = std::floor((x.f - f0_) / width_);
+  const int b = std::max(current_, static_cast<int>(std::min(k, static_cast<double>(kMaxBuckets - 1))));
+  if (b >= static_cast<int>(buckets_.size())) buckets_.resize(b + 1);
+  buckets_[b].push_back(x);
+  used_ = std::max(used_, b);
   ++size_;
 }
 
-int PathSearch::Queue::bucket(double f) const {
-  const std::uint64_t diff = key_bits(std::max(f, last_)) ^ key_bits(last_);
-  return diff == 0 ? 0 : 64 - __builtin_clzll(diff);
-}
-
 PathSearch::Queue::Entry PathSearch::Queue::pop() {
-  if (buckets_[0].empty()) {
-    int i = 1;
-    while (buckets_[i].empty()) ++i;
-    std::vector<Entry>& from = buckets_[i];
-    last_ = std::min_element(from.begin(), from.end(), [](const Entry& a, const Entry& b) { return a.f < b.f; })->f;
-    for (const Entry& x : from) buckets_[bucket(x.f)].push_back(x);
-    from.clear();
-  }
-  std::vector<Entry>& b = buckets_[0];
+  while (buckets_[current_].empty()) ++current_;
+  std::vector<Entry>& b = buckets_[current_];
   auto least = std::min_element(b.begin(), b.end(), [](const Entry& x, const Entry& y) {
     return x.f < y.f || (x.f == y.f && x.node < y.node);
   });
@@ -101,7 +85,7 @@ std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_
     query_ = 1;
   }
   const Eigen::Vector3d goal_pos = mesh.position(t_t);
-  queue_.clear();
+  queue_.reset((mesh.position(t_s) - goal_pos).norm());
   // A node's position and estimate are computed when the query first
   // reaches it and reused for its later relaxations.
   auto reach = [&](int node) -> NodeState& {

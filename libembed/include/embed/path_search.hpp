@@ -5,7 +5,6 @@
 // timestamped, so a query only touches what it explores.
 #include "embed/embedding.hpp"
 
-#include <array>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -49,17 +48,21 @@ private:
       double f;
       int node;
     };
-    void clear();
+    /// Empties the queue for a query whose start has estimate f0.
+    void reset(double f0);
     bool empty() const { return size_ == 0; }
     void push(Entry x);
     Entry pop();
 
   private:
-    int bucket(double f) const;
-    std::array<std::vector<Entry>, 65> buckets_;
-    double last_ = 0;
+    static constexpr int kBucketsPerStart = 2048;
+    static constexpr int kMaxBuckets = 1 << 16;  ///< farther entries share the last bin
+    std::vector<std::vector<Entry>> buckets_;
+    double f0_ = 0, width_ = 1;
+    int current_ = 0, used_ = -1;
     std::size_t size_ = 0;
   };
+
   /// Search state of one virtual node, valid for the query whose number the
   /// stamps hold (so nothing is cleared between queries). One struct per
   /// node keeps a relaxation to one cache line.
