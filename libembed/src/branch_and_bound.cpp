@@ -40,7 +40,7 @@ struct SearchState {
   int live_children = 0;  ///< children queued or not yet released
   bool expanded = false;
   bool released = false;
-  bool over_threshold = false;  ///< a child found to reach the pruning threshold: recorded, not queued
+  bool dominated = false;  ///< a child found to cost at least UB while being made: hash recorded, not queued
 };
 
 struct Solution {
@@ -288,10 +288,13 @@ void BranchAndBound::make_child(Worker& worker, int parent, const CandidatePaths
   // The candidates this insertion made invalid are traced again. Until they
   // are, the straight line between its landmarks bounds each from below, so
   // `bound` is a lower bound of the child's all along; a search only has to
-  // tell whether the child stays under the pruning threshold, and a child
-  // that does not is pruned with the bound reached (as push() would).
+  // tell whether the child stays under the incumbent's cost, and a child that
+  // does not is dropped with the bound reached. The budget is UB, not the
+  // pruning threshold (1-α)·UB: a child in between is still made in full, so
+  // it is completed if it has no conflicts (and may improve the incumbent)
+  // or pruned with its exact bound, as without budgets.
   const bool with_candidates = settings_.lower_bound == LowerBoundKind::EmbeddedPlusCandidates;
-  const double threshold = (1 - settings_.gap) * upper_bound_;
+  const double threshold = upper_bound_;
   CandidatePaths candidates = parent_candidates;
   candidates.paths[l_e].reset();
   const std::vector<int> stale = stale_candidates(e, candidates, l_e);
@@ -308,9 +311,10 @@ void BranchAndBound::make_child(Worker& worker, int parent, const CandidatePaths
     for (int x : stale) bound += straight(x);
   }
   auto prune = [&](double lower_bound) {
-    // Kept as a state so that push() records its hash and bound.
+    // Kept as a state so that push() records its hash: a duplicate is then
+    // skipped before any search.
     child.lower_bound = std::max(states_[parent].lower_bound, lower_bound);
-    child.over_threshold = true;
+    child.dominated = true;
     child.path = VirtualPath();
     out.children.push_back(std::move(child));
   };
@@ -410,7 +414,7 @@ void BranchAndBound::push(SearchState state) {
     ++result_.duplicates_skipped;
     return;
   }
-  if (state.over_threshold || state.lower_bound >= (1 - settings_.gap) * upper_bound_) {
+  if (state.dominated || state.lower_bound >= (1 - settings_.gap) * upper_bound_) {
     if (state.lower_bound < upper_bound_) pruned_lower_bound_ = std::min(pruned_lower_bound_, state.lower_bound);
     return;
   }
