@@ -83,7 +83,11 @@ std::uint64_t edge_hash(const Embedding& embedding, int l_e, const VirtualPath& 
 }
 
 /// One thread's working embedding, moved between states by undo and redo.
-class Worker {
+/// Aligned to a cache line: workers sit side by side in a vector, and the
+/// search queue's counters, written at every step, would otherwise share a
+/// line with the next worker's mesh (measured: 35% more CPU per state with
+/// two threads).
+class alignas(64) Worker {
 public:
   Worker(const Embedding& empty, const std::vector<SearchState>& states) : embedding_(empty), states_(&states) {}
 
