@@ -1,7 +1,8 @@
 #include "embed/path_search.hpp"
 
 #include <algorithm>
-#include <functional>
+#include <cassert>
+#include <cmath>
 #include <limits>
 
 namespace embed {
@@ -12,18 +13,60 @@ bool contains(const std::vector<int>& v, int x) {
 }
 }  // namespace
 
-std::optional<VirtualPath> PathSearch::shortest_path(const Embedding& embedding, int l_e,
-                                                     StepWeight* weight) {
-  auto path = search(embedding, l_e, weight);
+std::optional<VirtualPath> PathSearch::shortest_path(const Embedding& embedding, int l_e, StepWeight* weight,
+                                                     double max_length) {
+  // A* estimates bound the Euclidean length only in the Euclidean metric.
+  assert(!weight || max_length == std::numeric_limits<double>::infinity());
+  auto path = search(embedding, l_e, weight, max_length);
   // A non-Euclidean metric can make a path cross itself inside a triangle
   // (the triangle inequality no longer holds); fall back to the Euclidean
   // path, which cannot.
-  if (path && weight && embedding.crosses_itself(*path)) path = search(embedding, l_e, nullptr);
-  if (path && embedding.crosses_itself(*path)) return std::nullopt;
+  if (path && weight && embedding.crosses_itself(*path)) path = search(embedding, l_e, nullptr, max_length);
+  if (path && embedding.crosses_itself(*path)) {
+    last_lower_bound_ = std::numeric_limits<double>::infinity();
+    return std::nullopt;
+  }
   return path;
 }
 
-std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_e, StepWeight* weight) {
+// A bucket queue: A* with a consistent estimate pops nondecreasing f, so
+// entries are binned by f in steps of a small fraction of the start's
+// estimate and only the current bin is searched for its least (f, node).
+// Binning is monotone in f, so pops come in the same order as from a heap;
+// an f below the current bin (by rounding) joins the current bin.
+void PathSearch::Queue::reset(double f0) {
+  for (int k = current_; k <= used_; ++k) buckets_[k].clear();
+  f0_ = f0;
+  width_ = std::max(f0, std::numeric_limits<double>::min()) / kBucketsPerStart;
+  current_ = 0;
+  used_ = -1;
+  size_ = 0;
+}
+
+void PathSearch::Queue::push(Entry x) {
+  const double k = std::floor((x.f - f0_) / width_);
+  const int b = std::max(current_, static_cast<int>(std::min(k, static_cast<double>(kMaxBuckets - 1))));
+  if (b >= static_cast<int>(buckets_.size())) buckets_.resize(b + 1);
+  buckets_[b].push_back(x);
+  used_ = std::max(used_, b);
+  ++size_;
+}
+
+PathSearch::Queue::Entry PathSearch::Queue::pop() {
+  while (buckets_[current_].empty()) ++current_;
+  std::vector<Entry>& b = buckets_[current_];
+  auto least = std::min_element(b.begin(), b.end(), [](const Entry& x, const Entry& y) {
+    return x.f < y.f || (x.f == y.f && x.node < y.node);
+  });
+  const Entry top = *least;
+  *least = b.back();
+  b.pop_back();
+  --size_;
+  return top;
+}
+
+std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_e, StepWeight* weight,
+                                              double max_length) {
   const LayoutMesh& layout = embedding.layout();
   const RefinableMesh& mesh = embedding.mesh();
   const auto l_h = layout.halfedge_handle(layout.edge_handle(l_e), 0);
@@ -42,38 +85,51 @@ std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_
     query_ = 1;
   }
   const Eigen::Vector3d goal_pos = mesh.position(t_t);
-  heap_.clear();
-  auto push = [&](int node, const Eigen::Vector3d& pos, double g, int parent) {
+  queue_.reset((mesh.position(t_s) - goal_pos).norm());
+  // A node's position and estimate are computed when the query first
+  // reaches it and reused for its later relaxations.
+  auto reach = [&](int node) -> NodeState& {
     NodeState& n = nodes_[node];
+    if (n.reached != query_) {
+      n.reached = query_;
+      n.pos = embedding.node_position(node);
+      n.h = (n.pos - goal_pos).norm();
+      n.dist = std::numeric_limits<double>::infinity();
+    }
+    return n;
+  };
+  auto push = [&](int node, NodeState& n, double g, int parent) {
     n.dist = g;
     n.parent = parent;
-    n.reached = query_;
-    heap_.push_back({g + (pos - goal_pos).norm(), node});
-    std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+    queue_.push({g + n.h, node});
   };
-  push(source, mesh.position(t_s), 0.0, -1);
+  push(source, reach(source), 0.0, -1);
 
-  auto relax = [&](int u, const Eigen::Vector3d& u_pos, int w) {
+  auto relax = [&](int u, const NodeState& nu, int w) {
+    if (nodes_[w].closed == query_) return;
     if (w == goal) {
       if (!contains(arrive_through, u)) return;
     } else if (!embedding.is_node_free(w)) {
       return;
     }
     if (u == source && !contains(leave_through, w)) return;
-    const NodeState& n = nodes_[w];
-    if (n.closed == query_) return;
-    const Eigen::Vector3d w_pos = embedding.node_position(w);
-    double step = (w_pos - u_pos).norm();
+    NodeState& n = reach(w);
+    double step = (n.pos - nu.pos).norm();
     if (weight) step *= weight->factor(embedding, w, t_s, t_t);
-    const double g = nodes_[u].dist + step;
-    if (n.reached != query_ || g < n.dist) push(w, w_pos, g, u);
+    const double g = nu.dist + step;
+    if (g < n.dist) push(w, n, g, u);
   };
 
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
-    const int u = heap_.back().node;
-    heap_.pop_back();
+  while (!queue_.empty()) {
+    const Queue::Entry top = queue_.pop();
+    const int u = top.node;
     if (nodes_[u].closed == query_) continue;
+    // The estimate is admissible and consistent, so popped estimates never
+    // decrease: every path not found yet is at least this long.
+    if (top.f > max_length) {
+      last_lower_bound_ = top.f;
+      return std::nullopt;
+    }
     nodes_[u].closed = query_;
     ++settled_;
     if (u == goal) {
@@ -83,18 +139,19 @@ std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_
       for (size_t i = 0; i + 1 < path.nodes.size(); ++i)
         path.length += (embedding.node_position(path.nodes[i + 1]) -
                         embedding.node_position(path.nodes[i])).norm();
+      last_lower_bound_ = path.length;
       return path;
     }
-    const Eigen::Vector3d u_pos = embedding.node_position(u);
+    const NodeState& nu = nodes_[u];
     const int i = VirtualNode::index(u);
     if (VirtualNode::is_vertex(u)) {
       const int start = mesh.out_halfedge(i);
       int h = start;
       do {
         if (embedding.path_on_edge(RefinableMesh::edge_of(h)) == -1)
-          relax(u, u_pos, VirtualNode::of_vertex(mesh.to_vertex(h)));
+          relax(u, nu, VirtualNode::of_vertex(mesh.to_vertex(h)));
         if (!mesh.is_boundary_halfedge(h))
-          relax(u, u_pos, VirtualNode::of_edge(RefinableMesh::edge_of(mesh.next(h))));
+          relax(u, nu, VirtualNode::of_edge(RefinableMesh::edge_of(mesh.next(h))));
         h = mesh.cw_rotated(h);
       } while (h != start);
     } else {
@@ -102,12 +159,13 @@ std::optional<VirtualPath> PathSearch::search(const Embedding& embedding, int l_
         const int h = RefinableMesh::halfedge_of(i, side);
         if (mesh.is_boundary_halfedge(h)) continue;
         const int n = mesh.next(h), p = mesh.prev(h);
-        relax(u, u_pos, VirtualNode::of_vertex(mesh.to_vertex(n)));
-        relax(u, u_pos, VirtualNode::of_edge(RefinableMesh::edge_of(n)));
-        relax(u, u_pos, VirtualNode::of_edge(RefinableMesh::edge_of(p)));
+        relax(u, nu, VirtualNode::of_vertex(mesh.to_vertex(n)));
+        relax(u, nu, VirtualNode::of_edge(RefinableMesh::edge_of(n)));
+        relax(u, nu, VirtualNode::of_edge(RefinableMesh::edge_of(p)));
       }
     }
   }
+  last_lower_bound_ = std::numeric_limits<double>::infinity();
   return std::nullopt;
 }
 
