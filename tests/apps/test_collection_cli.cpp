@@ -66,6 +66,25 @@ std::vector<std::map<std::string, std::string>> read_summary_csv(const fs::path&
   return rows;
 }
 
+/// A torus of nu x nv quads, each split into two triangles, outward.
+PolygonSoup torus(int nu, int nv) {
+  PolygonSoup soup;
+  const double pi = std::acos(-1.0);
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const double u = 2 * pi * i / nu, v = 2 * pi * j / nv;
+      soup.points.emplace_back((1 + 0.4 * std::cos(v)) * std::cos(u), (1 + 0.4 * std::cos(v)) * std::sin(u),
+                               0.4 * std::sin(v));
+    }
+  auto id = [&](int i, int j) { return (i % nu) * nv + (j % nv); };
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      soup.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      soup.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return soup;
+}
+
 /// A collection: the cube layout as template; an easy model (landmarks at
 /// the cube's corners on a sphere) and a deformed copy; optionally a hard
 /// one (random landmarks on a finer sphere: branch-and-bound runs to its
@@ -90,9 +109,7 @@ struct Collection {
       write_ids(landmarks + "/c_hard.txt", shapes::random_vertices(8, static_cast<int>(fine.points.size()), 1));
     }
     if (bad_models) {
-      const std::string torus = shared_data("synthetic/broken/target_genus1_torus/target.obj");
-      REQUIRE(!torus.empty());
-      fs::copy_file(torus, models + "/d_torus.obj");
+      write_obj(models + "/d_torus.obj", torus(24, 12));
       write_ids(landmarks + "/d_torus.txt", {0, 10, 20, 30, 40, 50, 60, 70});
       write_obj(models + "/e_no_landmarks.obj", sphere);
     }
