@@ -136,6 +136,7 @@ struct RunningJob {
   pid_t pid;
   std::size_t model;
   Clock::time_point start;
+  std::string inputs;  ///< fingerprint when it started
   bool killed = false;
 };
 
@@ -306,8 +307,9 @@ int run_collection(const std::vector<CollectionModel>& models, const CollectionS
       settings.kill_after_s > 0 ? settings.kill_after_s : 1.5 * settings.time_limit_s + 60;
   int done = 0;
   const int total = static_cast<int>(todo.size());
-  auto finish = [&](std::size_t model, JobStatus status) {
-    status.inputs = inputs_fingerprint(settings.layout_path, models[model]);
+  // `inputs` is taken when the job starts: a file edited while it runs makes the result stale.
+  auto finish = [&](std::size_t model, JobStatus status, const std::string& inputs) {
+    status.inputs = inputs;
     write_job_status(settings.out_dir, models[model].name, status);
     ++done;
     if (settings.on_finished) settings.on_finished(models[model], status, done, total);
@@ -322,11 +324,12 @@ int run_collection(const std::vector<CollectionModel>& models, const CollectionS
       // An old status (a retried or changed model) must not outlive its outputs.
       fs::remove(status_file(settings.out_dir, model.name));
       remove_partial_outputs(settings.out_dir, model.name);
+      const std::string inputs = inputs_fingerprint(settings.layout_path, model);
       if (model.landmarks_path.empty()) {
         JobStatus s;
         s.outcome = JobOutcome::Failed;
         s.reason = "no landmark file named " + model.name + ".* in the landmarks directory";
-        finish(m, s);
+        finish(m, s, inputs);
         continue;
       }
       std::ostringstream time_limit, gap;
@@ -338,7 +341,8 @@ int run_collection(const std::vector<CollectionModel>& models, const CollectionS
           settings.embed_exe, "--layout", settings.layout_path, "--landmarks", model.landmarks_path, model.mesh_path,
           "--out", (fs::path(settings.out_dir) / "models" / model.name).string(), "--time-limit", time_limit.str(),
           "--gap", gap.str(), "--threads", std::to_string(settings.threads_per_job), "--quiet"};
-      running.push_back({spawn(argv, fs::path(settings.out_dir) / "logs" / (model.name + ".log")), m, Clock::now()});
+      running.push_back(
+          {spawn(argv, fs::path(settings.out_dir) / "logs" / (model.name + ".log")), m, Clock::now(), inputs});
     }
     // Poll: children end on their own, or are killed past the hard limit.
     bool reaped = false;
@@ -351,14 +355,14 @@ int run_collection(const std::vector<CollectionModel>& models, const CollectionS
         lost.reason = std::string("lost track of the job: ") + std::strerror(errno);
         lost.wall_s = wall;
         ::kill(-it->pid, SIGKILL);
-        finish(it->model, lost);
+        finish(it->model, lost, it->inputs);
         it = running.erase(it);
         reaped = true;
         continue;
       }
       if (r == it->pid) {
         const auto log = fs::path(settings.out_dir) / "logs" / (models[it->model].name + ".log");
-        finish(it->model, status_from_wait(wait_status, it->killed, wall, log));
+        finish(it->model, status_from_wait(wait_status, it->killed, wall, log), it->inputs);
         it = running.erase(it);
         reaped = true;
         continue;
