@@ -4,6 +4,7 @@
 // --preview a checkerboard transferred from A to B.
 // Thin by design: parse, call libembed and libmap, write.
 #include "embedding_cli.hpp"
+#include "report_errors.hpp"
 
 #include "embed/errors.hpp"
 #include "embed/io/atomic_output.hpp"
@@ -173,7 +174,7 @@ int main(int argc, char** argv) {
   const auto out = apps::open_output(out_dir);
   if (!out) return kUsage;
 
-  try {
+  return apps::report_errors([&]() -> int {
     Model a, b;
     for (Model* m : {&a, &b}) {
       const bool is_a = m == &a;
@@ -270,11 +271,5 @@ int main(int argc, char** argv) {
     if (report["flipped_triangles"].get<int>() > 0)
       std::cerr << "warning: " << report["flipped_triangles"] << " triangles of the maps are flipped\n";
     return kOk;
-  } catch (const embed::InputError& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return kInvalidInput;
-  } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what() << '\n';
-    return kInternal;
-  }
+  });
 }

@@ -1,6 +1,7 @@
 // embed: embeds a layout into a target mesh and writes what people open.
 // Thin by design: parse, call libembed, write.
 #include "embedding_cli.hpp"
+#include "report_errors.hpp"
 
 #include "embed/embedding_file.hpp"
 #include "embed/errors.hpp"
@@ -98,7 +99,7 @@ int main(int argc, char** argv) {
   const auto out = apps::open_output(out_dir);
   if (!out) return kUsage;
 
-  try {
+  return apps::report_errors([&]() -> int {
     const embed::Problem problem = embed::load_problem(options);
     const double load_s = seconds_since(t_start);
     for (const auto& w : problem.warnings) std::cerr << "warning: " << w << '\n';
@@ -200,11 +201,5 @@ int main(int argc, char** argv) {
       return kInternal;
     }
     return kOk;
-  } catch (const embed::InputError& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return kInvalidInput;
-  } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what() << '\n';
-    return kInternal;
-  }
+  });
 }

@@ -1,6 +1,8 @@
 // embed-collection: one template layout into every model of a collection,
 // one `embed` process per model, resumable, with a summary (paper Sec. 5.2).
 // Thin by design: parse, call embed::io's collection functions, report.
+#include "report_errors.hpp"
+
 #include "embed/errors.hpp"
 #include "embed/io/collection.hpp"
 #include "embed/mesh_validation.hpp"
@@ -99,7 +101,7 @@ int main(int argc, char** argv) {
     std::cerr << "internal error: the embed program is not beside embed-collection (" << settings.embed_exe << ")\n";
     return kInternal;
   }
-  try {
+  return apps::report_errors([&]() -> int {
     // A bad template would fail every model the same way: refuse it once.
     embed::validate_layout(embed::read_polygon_soup(settings.layout_path));
     const auto models = embed::io::find_collection(models_dir, landmarks_dir);
@@ -148,11 +150,5 @@ int main(int argc, char** argv) {
                 << "/summary.csv, summary.json, summary.png\n";
     }
     return a.ok == a.models ? kOk : kNotAllOk;
-  } catch (const embed::InputError& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return kInvalidInput;
-  } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what() << '\n';
-    return kInternal;
-  }
+  });
 }

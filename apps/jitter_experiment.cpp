@@ -3,6 +3,7 @@
 // layout again, and sudden cost changes (paths switching homotopy class)
 // are counted. Thin by design: parse, call libembed, write.
 #include "embedding_cli.hpp"
+#include "report_errors.hpp"
 
 #include "embed/errors.hpp"
 #include "embed/io/atomic_output.hpp"
@@ -111,7 +112,7 @@ int main(int argc, char** argv) {
   const auto out = apps::open_output(out_dir);
   if (!out) return kUsage;
 
-  try {
+  return apps::report_errors([&]() -> int {
     const embed::Problem problem = embed::load_problem(problem_options);
     const double load_s = seconds_since(t_start);
     for (const auto& w : problem.warnings) std::cerr << "warning: " << w << '\n';
@@ -255,11 +256,5 @@ int main(int argc, char** argv) {
       std::printf("mean travel %.4g over %d steps, %.1f s; wrote %s/\n", result.steps.back().mean_travel,
                   walk.steps, result.seconds, out_dir.c_str());
     return kOk;
-  } catch (const embed::InputError& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return kInvalidInput;
-  } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what() << '\n';
-    return kInternal;
-  }
+  });
 }

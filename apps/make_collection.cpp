@@ -1,6 +1,8 @@
 // make-collection: a synthetic shape collection, one mesh under random smooth
 // deformations with corresponding landmarks, for embed-collection.
 // Thin by design: parse, call libembed, write.
+#include "report_errors.hpp"
+
 #include "embed/errors.hpp"
 #include "embed/io/atomic_output.hpp"
 #include "embed/io/polygon_export.hpp"
@@ -72,7 +74,7 @@ int main(int argc, char** argv) {
       return kUsage;
     }
   }
-  try {
+  return apps::report_errors([&]() -> int {
     const embed::PolygonSoup mesh = embed::read_polygon_soup(mesh_path);
     embed::check_decimation_input(mesh);
     const embed::RefinableMesh connectivity(mesh);
@@ -100,11 +102,5 @@ int main(int argc, char** argv) {
     landmark_files.commit();
     std::cout << "wrote " << count << " models with " << landmarks.size() << " landmarks each to " << out_dir << "/\n";
     return kOk;
-  } catch (const embed::InputError& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return kInvalidInput;
-  } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what() << '\n';
-    return kInternal;
-  }
+  });
 }

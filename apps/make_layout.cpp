@@ -2,6 +2,7 @@
 // constrained halfedge-collapse decimation (paper Sec. 5.2).
 // Thin by design: parse, call libembed, write.
 #include "embedding_cli.hpp"
+#include "report_errors.hpp"
 
 #include "embed/errors.hpp"
 #include "embed/io/atomic_output.hpp"
@@ -68,7 +69,7 @@ int main(int argc, char** argv) {
   }
   const auto staged = apps::open_output(out.has_parent_path() ? out.parent_path().string() : ".");
   if (!staged) return kUsage;
-  try {
+  return apps::report_errors([&]() -> int {
     const embed::PolygonSoup mesh = embed::read_polygon_soup(mesh_path);
     const embed::SurfaceTopology topology = embed::check_decimation_input(mesh);
     const std::vector<int> landmarks = embed::read_landmarks(landmarks_path, embed::RefinableMesh(mesh));
@@ -92,11 +93,5 @@ int main(int argc, char** argv) {
       std::cout << "wrote " << out_path << '\n';
     }
     return kOk;
-  } catch (const embed::InputError& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return kInvalidInput;
-  } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what() << '\n';
-    return kInternal;
-  }
+  });
 }

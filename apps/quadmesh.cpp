@@ -2,6 +2,7 @@
 // of quads, giving a quad mesh whose base complex is the layout.
 // Thin by design: parse, call libembed and libquad, write.
 #include "embedding_cli.hpp"
+#include "report_errors.hpp"
 
 #include "embed/errors.hpp"
 #include "embed/io/atomic_output.hpp"
@@ -154,7 +155,7 @@ int main(int argc, char** argv) {
   const auto out = apps::open_output(out_dir);
   if (!out) return kUsage;
 
-  try {
+  return apps::report_errors([&]() -> int {
     const embed::Problem problem = embed::load_problem(options);
     for (const auto& w : problem.warnings) std::cerr << "warning: " << w << '\n';
     const double load_s = seconds_since(t_start);
@@ -268,11 +269,5 @@ int main(int argc, char** argv) {
                 << " degenerate quads (a corner turns against the surface: the layout's patches have reflex or "
                    "needle corners there, or the quads are coarser than the surface's creases)\n";
     return kOk;
-  } catch (const embed::InputError& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return kInvalidInput;
-  } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what() << '\n';
-    return kInternal;
-  }
+  });
 }
