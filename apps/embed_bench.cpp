@@ -125,8 +125,8 @@ void run_greedy(const std::vector<Case>& cases, const std::vector<std::string>& 
 }
 
 void run_bnb(const std::vector<Case>& cases, const embed::BranchAndBoundSettings& settings) {
-  std::printf("%-30s %10s %10s %10s %7s %6s %9s %9s %8s %8s %8s\n", "case", "greedy", "bnb", "lower", "gap%",
-              "proven", "t_best_s", "t_end_s", "nodes", "nodes/s", "rss_MiB");
+  std::printf("%-30s %10s %10s %10s %7s %6s %9s %9s %8s %8s %10s %8s\n", "case", "greedy", "bnb", "lower", "gap%",
+              "proven", "t_best_s", "t_end_s", "nodes", "nodes/s", "settled_M", "rss_MiB");
   for (const auto& c : cases) {
     const embed::Problem problem = c.load();
     embed::Embedding embedding(problem.layout, problem.target, problem.landmarks);
@@ -134,9 +134,9 @@ void run_bnb(const std::vector<Case>& cases, const embed::BranchAndBoundSettings
     double best_greedy = std::numeric_limits<double>::infinity();
     for (const auto& [name, cost] : r.greedy_costs) best_greedy = std::min(best_greedy, cost);
     const double search_s = std::max(1e-9, r.seconds - r.greedy_seconds);
-    std::printf("%-30s %10.4f %10.4f %10.4f %7.2f %6s %9.2f %9.2f %8lld %8.1f %8ld\n", c.name.c_str(), best_greedy,
-                r.cost, r.lower_bound, 100 * r.gap, r.proven ? "yes" : "no", r.time_to_best_s, r.seconds, r.nodes,
-                r.nodes / search_s, r.peak_rss_mib);
+    std::printf("%-30s %10.4f %10.4f %10.4f %7.2f %6s %9.2f %9.2f %8lld %8.1f %10.2f %8ld\n", c.name.c_str(),
+                best_greedy, r.cost, r.lower_bound, 100 * r.gap, r.proven ? "yes" : "no", r.time_to_best_s, r.seconds,
+                r.nodes, r.nodes / search_s, r.settled_nodes * 1e-6, r.peak_rss_mib);
     std::fflush(stdout);
   }
 }
@@ -233,6 +233,7 @@ void run_ablation(const std::vector<Case>& cases, embed::BranchAndBoundSettings 
   };
   add("no hashing", [](auto& s) { s.hashing = false; });
   add("no delaying", [](auto& s) { s.delay_nonconflicting = false; });
+  add("priority conflicts-lb", [](auto& s) { s.priority = embed::SearchPriority::ConflictsTimesLowerBound; });
   add("priority lb", [](auto& s) { s.priority = embed::SearchPriority::LowerBound; });
   add("lb embedded only", [](auto& s) { s.lower_bound = embed::LowerBoundKind::EmbeddedOnly; });
   std::vector<std::vector<double>> finish(configs.size());
@@ -290,10 +291,16 @@ int main(int argc, char** argv) {
   app.add_option("--filter", filter, "run only cases whose name contains this text");
   app.add_option("--algos", algo_names, "greedy mode: algorithms to run")->default_str("greedy praun kraevoy schreiner");
   app.add_option("--time-limit", bnb.time_limit_s, "bnb/ablation: seconds per run")->default_val(60);
+  app.add_option("--node-limit", bnb.node_limit, "bnb/ablation: states expanded per run (for comparisons that must not depend on the machine's speed)");
   app.add_option("--threads", bnb.threads, "bnb/ablation: worker threads (0 = all)")->default_val(1);
   app.add_option("--gap", bnb.gap, "bnb/ablation: relative optimality gap")->default_val(0.01);
   app.add_option("--plot", plot, "ablation: PNG of the share of cases finished over time");
+  std::string priority = "mixed";
+  app.add_option("--priority", priority, "bnb: mixed, conflicts-lb (|C(s)| x lower bound) or lb (best first)")
+      ->check(CLI::IsMember({"mixed", "conflicts-lb", "lb"}))
+      ->default_val("mixed");
   CLI11_PARSE(app, argc, argv);
+  bnb.priority = *embed::parse_priority(priority);
 
   std::vector<Case> cases;
   for (auto& c : suite(data))

@@ -56,9 +56,10 @@ public:
         ->check(CLI::PositiveNumber);
     group->add_option("--threads", bnb.threads, "worker threads, 0 = all cores")->check(CLI::Range(0, 256))->default_val(0);
     group->add_flag("--no-greedy-init", no_greedy_init_, "start without a greedy incumbent");
-    group->add_option("--priority", priority_, "conflicts-lb (|C(s)| x lower bound) or lb (best first)")
-        ->check(CLI::IsMember({"conflicts-lb", "lb"}))
-        ->default_val("conflicts-lb");
+    group->add_option("--priority", priority_,
+                      "mixed (the next two in turn), conflicts-lb (|C(s)| x lower bound, the paper's) or lb (best first)")
+        ->check(CLI::IsMember({"mixed", "conflicts-lb", "lb"}))
+        ->default_val("mixed");
     group->add_flag("--no-hashing", no_hashing_, "do not skip states with an embedding seen before");
     group->add_flag("--no-delay-nonconflicting", no_delay_, "branch on every unembedded edge");
     group->add_option("--lb", lower_bound_, "candidates (embedded + candidate lengths) or embedded-only")
@@ -94,7 +95,7 @@ public:
     bnb.greedy_init = !no_greedy_init_;
     bnb.hashing = !no_hashing_;
     bnb.delay_nonconflicting = !no_delay_;
-    bnb.priority = priority_ == "lb" ? embed::SearchPriority::LowerBound : embed::SearchPriority::ConflictsTimesLowerBound;
+    bnb.priority = *embed::parse_priority(priority_);
     bnb.lower_bound = lower_bound_ == "embedded-only" ? embed::LowerBoundKind::EmbeddedOnly
                                                       : embed::LowerBoundKind::EmbeddedPlusCandidates;
     if (!quiet_) {
@@ -130,7 +131,7 @@ private:
   std::string layout_, landmarks_, algo_ = "bnb";
   bool flip_ = false, keep_ = false, fit_ = false, quiet_ = false;
   embed::EmbedSettings settings_;
-  std::string priority_ = "conflicts-lb", lower_bound_ = "candidates";
+  std::string priority_ = "mixed", lower_bound_ = "candidates";
   bool no_greedy_init_ = false, no_hashing_ = false, no_delay_ = false;
 };
 
@@ -158,7 +159,7 @@ inline Json bnb_settings_json(const embed::BranchAndBoundSettings& s) {
           {"time_limit_s", finite_or_null(s.time_limit_s)},
           {"threads", s.threads},
           {"greedy_init", s.greedy_init},
-          {"priority", s.priority == embed::SearchPriority::LowerBound ? "lb" : "conflicts-lb"},
+          {"priority", embed::to_string(s.priority)},
           {"lower_bound", s.lower_bound == embed::LowerBoundKind::EmbeddedOnly ? "embedded-only" : "candidates"},
           {"hashing", s.hashing},
           {"delay_nonconflicting", s.delay_nonconflicting}};

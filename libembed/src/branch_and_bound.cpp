@@ -13,7 +13,6 @@
 #include <cstring>
 #include <optional>
 #include <queue>
-#include <set>
 #include <thread>
 #include <unordered_set>
 
@@ -179,6 +178,52 @@ struct ChildDraft {
   std::uint64_t hash;
 };
 
+/// The queued states, to be taken by priority or by least lower bound; the
+/// least lower bound is also the global one. Each state sits in both heaps;
+/// one taken from one heap is skipped when it reaches the other's top.
+class OpenStates {
+public:
+  void push(int id, double priority, double lower_bound) {
+    if (static_cast<int>(taken_.size()) <= id) taken_.resize(id + 1, 0);
+    taken_[id] = 0;
+    by_priority_.push({priority, lower_bound, id});
+    by_bound_.push({lower_bound, lower_bound, id});
+    ++size_;
+  }
+  bool empty() const { return size_ == 0; }
+  std::size_t size() const { return size_; }
+  double least_lower_bound() const { return by_bound_.empty() ? kInfinity : by_bound_.top().lower_bound; }
+  /// Takes the state of least priority (or least lower bound); ties by lower bound, then id.
+  int take(bool by_bound) {
+    auto& heap = by_bound ? by_bound_ : by_priority_;
+    const int id = heap.top().id;
+    heap.pop();
+    taken_[id] = 1;
+    --size_;
+    drop_taken(by_priority_);
+    drop_taken(by_bound_);
+    return id;
+  }
+
+private:
+  struct Entry {
+    double key, lower_bound;
+    int id;
+    bool operator>(const Entry& o) const {
+      if (key != o.key) return key > o.key;
+      if (lower_bound != o.lower_bound) return lower_bound > o.lower_bound;
+      return id > o.id;
+    }
+  };
+  using Heap = std::priority_queue<Entry, std::vector<Entry>, std::greater<>>;
+  void drop_taken(Heap& heap) {
+    while (!heap.empty() && taken_[heap.top().id]) heap.pop();
+  }
+  Heap by_priority_, by_bound_;
+  std::vector<char> taken_;
+  std::size_t size_ = 0;
+};
+
 class BranchAndBound {
 public:
   BranchAndBound(Embedding& embedding, const BranchAndBoundSettings& settings)
@@ -208,17 +253,8 @@ private:
   BranchAndBoundResult result_;
 
   std::vector<SearchState> states_;
-  struct QueueEntry {
-    double priority, lower_bound;
-    int id;
-    bool operator>(const QueueEntry& o) const {
-      if (priority != o.priority) return priority > o.priority;
-      if (lower_bound != o.lower_bound) return lower_bound > o.lower_bound;
-      return id > o.id;
-    }
-  };
-  std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<>> queue_;
-  std::multiset<double> queued_lower_bounds_;
+  OpenStates queue_;
+  long long pops_ = 0;
   std::unordered_set<std::uint64_t> seen_;
   double pruned_lower_bound_ = kInfinity;  ///< least lower bound of states pruned by the gap
   double upper_bound_ = kInfinity;
@@ -345,8 +381,7 @@ void BranchAndBound::make_child(Worker& worker, int parent, const CandidatePaths
     return;
   }
   const int branching = settings_.delay_nonconflicting ? conflicting : remaining;
-  child.priority = settings_.priority == SearchPriority::ConflictsTimesLowerBound ? branching * child.lower_bound
-                                                                                  : child.lower_bound;
+  child.priority = settings_.priority == SearchPriority::LowerBound ? child.lower_bound : branching * child.lower_bound;
   out.children.push_back(std::move(child));
 }
 
@@ -404,12 +439,10 @@ void BranchAndBound::make_root(Worker& worker) {
     if (auto s = complete_with_candidates(worker, candidates)) offer(std::move(*s), "branch-and-bound");
     return;
   }
-  states_[0].priority = settings_.priority == SearchPriority::ConflictsTimesLowerBound
-                            ? conflicting * states_[0].lower_bound
-                            : states_[0].lower_bound;
+  states_[0].priority = settings_.priority == SearchPriority::LowerBound ? states_[0].lower_bound
+                                                                       : conflicting * states_[0].lower_bound;
   seen_.insert(0);
-  queue_.push({states_[0].priority, states_[0].lower_bound, 0});
-  queued_lower_bounds_.insert(states_[0].lower_bound);
+  queue_.push(0, states_[0].priority, states_[0].lower_bound);
   live_states_ = 1;
 }
 
@@ -424,8 +457,7 @@ void BranchAndBound::push(SearchState state) {
   }
   const int id = static_cast<int>(states_.size());
   ++states_[state.parent].live_children;
-  queue_.push({state.priority, state.lower_bound, id});
-  queued_lower_bounds_.insert(state.lower_bound);
+  queue_.push(id, state.priority, state.lower_bound);
   states_.push_back(std::move(state));
   ++result_.states_created;
   ++live_states_;
@@ -449,7 +481,7 @@ void BranchAndBound::release(int id) {
 
 double BranchAndBound::global_lower_bound() const {
   double lb = std::min(upper_bound_, pruned_lower_bound_);
-  if (!queued_lower_bounds_.empty()) lb = std::min(lb, *queued_lower_bounds_.begin());
+  lb = std::min(lb, queue_.least_lower_bound());
   return lb;
 }
 
@@ -489,7 +521,7 @@ BranchAndBoundResult BranchAndBound::run() {
   double last_progress = elapsed();
   std::vector<int> batch;
   while (!queue_.empty()) {
-    if (remaining() <= 0) {
+    if (remaining() <= 0 || result_.nodes >= settings_.node_limit) {
       result_.timed_out = true;
       break;
     }
@@ -498,17 +530,18 @@ BranchAndBoundResult BranchAndBound::run() {
     // were queued are pruned.
     batch.clear();
     while (!queue_.empty() && static_cast<int>(batch.size()) < threads) {
-      const QueueEntry top = queue_.top();
-      queue_.pop();
-      queued_lower_bounds_.erase(queued_lower_bounds_.find(top.lower_bound));
-      SearchState& state = states_[top.id];
+      // Mixed: every other state is the one of least lower bound, which
+      // raises the global bound; the others come by |C(s)| x lower bound.
+      const bool by_bound = settings_.priority == SearchPriority::Mixed && pops_++ % 2 == 1;
+      const int id = queue_.take(by_bound);
+      SearchState& state = states_[id];
       state.expanded = true;
       if (state.lower_bound >= (1 - settings_.gap) * upper_bound_) {
         if (state.lower_bound < upper_bound_) pruned_lower_bound_ = std::min(pruned_lower_bound_, state.lower_bound);
-        release(top.id);
+        release(id);
         continue;
       }
-      batch.push_back(top.id);
+      batch.push_back(id);
     }
     if (batch.empty()) continue;
     // Merged in batch order: the result depends on the thread count (the
@@ -529,6 +562,7 @@ BranchAndBoundResult BranchAndBound::run() {
   }
 
   result_.seconds = elapsed();
+  for (Worker& w : workers) result_.settled_nodes += w.search().settled_nodes();
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   result_.peak_rss_mib = usage.ru_maxrss / 1024;
@@ -550,6 +584,21 @@ BranchAndBoundResult BranchAndBound::run() {
 }
 
 }  // namespace
+
+std::string to_string(SearchPriority priority) {
+  switch (priority) {
+    case SearchPriority::Mixed: return "mixed";
+    case SearchPriority::ConflictsTimesLowerBound: return "conflicts-lb";
+    case SearchPriority::LowerBound: return "lb";
+  }
+  return "?";
+}
+
+std::optional<SearchPriority> parse_priority(const std::string& name) {
+  for (auto p : {SearchPriority::Mixed, SearchPriority::ConflictsTimesLowerBound, SearchPriority::LowerBound})
+    if (to_string(p) == name) return p;
+  return std::nullopt;
+}
 
 BranchAndBoundResult branch_and_bound(Embedding& embedding, const BranchAndBoundSettings& settings) {
   return BranchAndBound(embedding, settings).run();

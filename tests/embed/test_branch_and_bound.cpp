@@ -143,12 +143,13 @@ TEST_CASE("branch_and_bound: ablation switches reach the same optimum", "[bnb]")
   base.gap = 0;
   base.threads = 1;
   const double reference = run(c, base).cost;
-  std::vector<BranchAndBoundSettings> variants(5, base);
+  std::vector<BranchAndBoundSettings> variants(6, base);
   variants[0].greedy_init = false;
   variants[1].hashing = false;
   variants[2].delay_nonconflicting = false;
   variants[3].priority = SearchPriority::LowerBound;
-  variants[4].lower_bound = LowerBoundKind::EmbeddedOnly;
+  variants[4].priority = SearchPriority::ConflictsTimesLowerBound;
+  variants[5].lower_bound = LowerBoundKind::EmbeddedOnly;
   for (size_t i = 0; i < variants.size(); ++i) {
     INFO("variant " << i);
     const auto r = run(c, variants[i]);

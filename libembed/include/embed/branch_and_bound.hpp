@@ -7,15 +7,25 @@
 
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace embed {
 
+/// Which queued state is expanded next.
 enum class SearchPriority {
+  /// The two below in turn: finds solutions about as early as the first and
+  /// raises the global lower bound about as fast as the second (measured in
+  /// docs/BENCHMARKS.md).
+  Mixed,
   ConflictsTimesLowerBound,  ///< |C(s)| * lower bound (Sec. 4.5)
   LowerBound,                ///< plain best-first
 };
+
+/// "mixed", "conflicts-lb" or "lb"; parse_priority is its inverse.
+std::string to_string(SearchPriority priority);
+std::optional<SearchPriority> parse_priority(const std::string& name);
 
 enum class LowerBoundKind {
   EmbeddedPlusCandidates,  ///< c(M(s)) + sum of candidate path lengths (Sec. 4.3)
@@ -39,11 +49,14 @@ struct BranchAndBoundSettings {
   /// Wall-clock limit for the whole call, greedy initialisation included;
   /// honoured also before any solution is found.
   double time_limit_s = std::numeric_limits<double>::infinity();
+  /// Limit on the states expanded (for runs that must not depend on the
+  /// machine's speed, e.g. comparisons); stops like the time limit.
+  long long node_limit = std::numeric_limits<long long>::max();
   /// Worker threads; 0 = all hardware threads.
   int threads = 0;
   /// Start from the best greedy result (all four orders) as incumbent.
   bool greedy_init = true;
-  SearchPriority priority = SearchPriority::ConflictsTimesLowerBound;
+  SearchPriority priority = SearchPriority::Mixed;
   LowerBoundKind lower_bound = LowerBoundKind::EmbeddedPlusCandidates;
   /// Skip states whose embedding was seen before (Sec. 4.4.1).
   bool hashing = true;
@@ -67,13 +80,14 @@ struct BranchAndBoundResult {
   double lower_bound = 0;  ///< global lower bound on the optimal cost
   double gap = 1;          ///< (cost - lower_bound) / cost
   bool proven = false;     ///< gap <= settings.gap
-  bool timed_out = false;
+  bool timed_out = false;  ///< stopped by the time or node limit
   double time_to_best_s = 0;
   double seconds = 0;
   double greedy_seconds = 0;
   std::string best_from;  ///< "branch-and-bound" or the greedy order that gave the incumbent
   std::vector<std::pair<std::string, double>> greedy_costs;  ///< complete greedy results
   long long nodes = 0;           ///< states expanded
+  long long settled_nodes = 0;   ///< A* nodes settled by the search after the greedy start (a work measure)
   long long states_created = 0;  ///< states put in the queue
   long long duplicates_skipped = 0;
   std::size_t peak_queue = 0;
