@@ -326,8 +326,9 @@ void BranchAndBound::make_child(Worker& worker, int parent, const CandidatePaths
   child.path = path;
   child.hash = draft.hash;
   // The candidates this insertion made invalid are traced again. Until they
-  // are, the straight line between its landmarks bounds each from below, so
-  // `bound` is a lower bound of the child's all along; a search only has to
+  // are, each one's length in the parent bounds it from below (an insertion
+  // only removes paths, up to the refinement's hair noted at
+  // stale_candidates()), so `bound` is a lower bound of the child's all along; a search only has to
   // tell whether the child stays under the incumbent's cost, and a child that
   // does not is dropped with the bound reached. The budget is UB, not the
   // pruning threshold (1-α)·UB: a child in between is still made in full, so
@@ -338,17 +339,12 @@ void BranchAndBound::make_child(Worker& worker, int parent, const CandidatePaths
   CandidatePaths candidates = parent_candidates;
   candidates.paths[l_e].reset();
   const std::vector<int> stale = stale_candidates(e, candidates, l_e);
-  auto straight = [&](int x) {
-    const auto h = e.layout().halfedge_handle(e.layout().edge_handle(x), 0);
-    return (e.mesh().position(e.landmark(e.layout().from_vertex_handle(h).idx())) -
-            e.mesh().position(e.landmark(e.layout().to_vertex_handle(h).idx())))
-        .norm();
-  };
+  auto before = [&](int x) { return parent_candidates.paths[x]->length; };
   for (int x : stale) candidates.paths[x].reset();
   double bound = e.cost();
   if (with_candidates) {
     bound += candidates.total_length();
-    for (int x : stale) bound += straight(x);
+    for (int x : stale) bound += before(x);
   }
   auto prune = [&](double lower_bound) {
     // Kept as a state so that push() records its hash: a duplicate is then
@@ -360,7 +356,7 @@ void BranchAndBound::make_child(Worker& worker, int parent, const CandidatePaths
   };
   for (int x : stale) {
     if (bound >= threshold) return prune(bound);
-    const double others = with_candidates ? bound - straight(x) : bound;
+    const double others = with_candidates ? bound - before(x) : bound;
     auto fresh = worker.search().shortest_path(e, x, nullptr, with_candidates ? threshold - others : kInfinity);
     if (!fresh) {
       if (worker.search().last_lower_bound() == kInfinity) return;  // dead end (Sec. 4.3)
