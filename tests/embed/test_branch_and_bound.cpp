@@ -195,6 +195,24 @@ TEST_CASE("branch_and_bound: honours the time limit", "[bnb]") {
   REQUIRE(wall <= 1.1 * s.time_limit_s + 0.1);
 }
 
+TEST_CASE("branch_and_bound: stops at the node limit, the same way every time", "[bnb]") {
+  // The sphere5k case whose proof takes about 2000 states.
+  const Case c = random_case(shapes::cube_layout(), 16, 1);
+  BranchAndBoundSettings s;
+  s.threads = 1;
+  s.node_limit = 7;
+  const auto a = run(c, s), b = run(c, s);
+  REQUIRE(a.timed_out);
+  REQUIRE(a.nodes == 7);
+  REQUIRE_FALSE(a.proven);
+  REQUIRE(a.lower_bound <= a.cost);
+  REQUIRE(a.settled_nodes > 0);
+  REQUIRE(b.nodes == a.nodes);
+  REQUIRE(b.cost == a.cost);
+  REQUIRE(b.lower_bound == a.lower_bound);
+  REQUIRE(b.settled_nodes == a.settled_nodes);
+}
+
 TEST_CASE("branch_and_bound: a conflict-free root is optimal at once", "[bnb]") {
   // The cube at its own positions: the root's candidates do not conflict.
   const PolygonSoup sphere = shapes::icosphere(8);
