@@ -328,9 +328,10 @@ void BranchAndBound::make_child(Worker& worker, int parent, const CandidatePaths
   // The candidates this insertion made invalid are traced again. Until they
   // are, each one's length in the parent bounds it from below (an insertion
   // only removes paths, up to the refinement's hair noted at
-  // stale_candidates()), so `bound` is a lower bound of the child's all along; a search only has to
-  // tell whether the child stays under the incumbent's cost, and a child that
-  // does not is dropped with the bound reached. The budget is UB, not the
+  // update_candidates()), so `bound` is a lower bound of the child's all
+  // along; a search only has to tell whether the child stays under the
+  // incumbent's cost, and a child that does not is dropped with the bound
+  // reached. The budget is UB, not the
   // pruning threshold (1-α)·UB: a child in between is still made in full, so
   // it is completed if it has no conflicts (and may improve the incumbent)
   // or pruned with its exact bound, as without budgets.
