@@ -153,6 +153,7 @@ TEST_CASE("embed: branch-and-bound reports bounds and writes their plot", "[apps
   REQUIRE(r.exit_code == 0);
   const auto report = read_report(out);
   REQUIRE(report["algorithm"] == "bnb");
+  REQUIRE(report["branch_and_bound"]["settings"]["priority"] == "mixed");
   for (const char* key : {"cost", "lower_bound", "gap", "proven", "time_to_best_s", "nodes"}) REQUIRE(report.contains(key));
   REQUIRE(report["lower_bound"].get<double>() <= report["cost"].get<double>());
   // Never worse than the greedy orders it started from.
