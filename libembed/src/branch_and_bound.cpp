@@ -47,9 +47,17 @@ struct Solution {
   std::vector<Embedding::Insertion> insertions;
 };
 
+/// How much tracing candidate `traced` again added to its length after
+/// inserting `inserted` (at least; over-budget searches give a bound).
+struct Lift {
+  int inserted, traced;
+  float amount;
+};
+
 struct Expansion {
   std::vector<SearchState> children;
   std::vector<Solution> solutions;
+  std::vector<Lift> lifts;
   long long duplicates = 0;
 };
 
@@ -256,6 +264,8 @@ private:
   OpenStates queue_;
   long long pops_ = 0;
   std::unordered_set<std::uint64_t> seen_;
+  /// Per (inserted, traced) pair of layout edges, the latest Lift; written between batches only.
+  std::vector<float> last_lift_;
   double pruned_lower_bound_ = kInfinity;  ///< least lower bound of states pruned by the gap
   double upper_bound_ = kInfinity;
   std::vector<Embedding::Insertion> incumbent_;
@@ -339,7 +349,16 @@ void BranchAndBound::make_child(Worker& worker, int parent, const CandidatePaths
   const double threshold = upper_bound_;
   CandidatePaths candidates = parent_candidates;
   candidates.paths[l_e].reset();
-  const std::vector<int> stale = stale_candidates(e, candidates, l_e);
+  // Most of the search work goes into children that end over budget
+  // (docs/BENCHMARKS.md), so the candidates that grew most the last time
+  // this edge was inserted are traced first: the budget is then exceeded
+  // before the others are traced in full. The order does not change a kept
+  // child's paths.
+  std::vector<int> stale = stale_candidates(e, candidates, l_e);
+  const int num_edges = e.num_layout_edges();
+  std::stable_sort(stale.begin(), stale.end(), [&](int x, int y) {
+    return last_lift_[l_e * num_edges + x] > last_lift_[l_e * num_edges + y];
+  });
   auto before = [&](int x) { return parent_candidates.paths[x]->length; };
   for (int x : stale) candidates.paths[x].reset();
   double bound = e.cost();
@@ -361,12 +380,17 @@ void BranchAndBound::make_child(Worker& worker, int parent, const CandidatePaths
     auto fresh = worker.search().shortest_path(e, x, nullptr, with_candidates ? threshold - others : kInfinity);
     if (!fresh) {
       if (worker.search().last_lower_bound() == kInfinity) return;  // dead end (Sec. 4.3)
+      out.lifts.push_back({l_e, x, static_cast<float>(worker.search().last_lower_bound() - before(x))});
       return prune(others + worker.search().last_lower_bound());
     }
+    out.lifts.push_back({l_e, x, static_cast<float>(fresh->length - before(x))});
     if (with_candidates) bound = others + fresh->length;
     child.candidate_updates.push_back({x, fresh});
     candidates.paths[x] = std::move(fresh);
   }
+  // Summed again in edge order, so that the bound does not depend on the
+  // order of the searches above to the last bit (ties in the queue would).
+  if (with_candidates) bound = e.cost() + candidates.total_length();
   // A child's bound is at least its parent's: insertions only remove
   // options. (Refinement can shorten a recomputed candidate by a hair; the
   // parent's bound is kept then, as branch-and-bound bounds are inherited.)
@@ -417,6 +441,7 @@ std::vector<Expansion> BranchAndBound::expand(std::vector<Worker>& workers, cons
   for (size_t i = 0; i < drafts.size(); ++i) {
     Expansion& e = out[drafts[i].source];
     for (auto& c : per_child[i].children) e.children.push_back(std::move(c));
+    e.lifts.insert(e.lifts.end(), per_child[i].lifts.begin(), per_child[i].lifts.end());
     for (auto& x : per_child[i].solutions) e.solutions.push_back(std::move(x));
   }
   return out;
@@ -509,6 +534,7 @@ BranchAndBoundResult BranchAndBound::run() {
   result_.threads = threads;
   if (settings_.greedy_init) run_greedy();
 
+  last_lift_.assign(static_cast<size_t>(embedding_.num_layout_edges()) * embedding_.num_layout_edges(), 0.0f);
   std::vector<Worker> workers;
   workers.reserve(threads);
   for (int t = 0; t < threads; ++t) workers.emplace_back(embedding_, states_);
@@ -549,6 +575,7 @@ BranchAndBoundResult BranchAndBound::run() {
       result_.duplicates_skipped += expansions[b].duplicates;
       for (auto& s : expansions[b].solutions) offer(std::move(s), "branch-and-bound");
       for (auto& c : expansions[b].children) push(std::move(c));
+      for (const Lift& l : expansions[b].lifts) last_lift_[l.inserted * embedding_.num_layout_edges() + l.traced] = l.amount;
       release(batch[b]);
     }
     note_bounds();
