@@ -14,6 +14,7 @@
 #include <optional>
 #include <queue>
 #include <thread>
+#include <unordered_map>
 #include <unordered_set>
 
 namespace embed {
@@ -264,8 +265,12 @@ private:
   OpenStates queue_;
   long long pops_ = 0;
   std::unordered_set<std::uint64_t> seen_;
-  /// Per (inserted, traced) pair of layout edges, the latest Lift; written between batches only.
-  std::vector<float> last_lift_;
+  /// Per (inserted, traced) pair of layout edges seen so far, the latest
+  /// Lift (a map: layouts can have thousands of edges); written between batches only.
+  std::unordered_map<std::int64_t, float> last_lift_;
+  std::int64_t lift_key(int inserted, int traced) const {
+    return static_cast<std::int64_t>(inserted) * embedding_.num_layout_edges() + traced;
+  }
   double pruned_lower_bound_ = kInfinity;  ///< least lower bound of states pruned by the gap
   double upper_bound_ = kInfinity;
   std::vector<Embedding::Insertion> incumbent_;
@@ -355,10 +360,11 @@ void BranchAndBound::make_child(Worker& worker, int parent, const CandidatePaths
   // before the others are traced in full. The order does not change a kept
   // child's paths.
   std::vector<int> stale = stale_candidates(e, candidates, l_e);
-  const int num_edges = e.num_layout_edges();
-  std::stable_sort(stale.begin(), stale.end(), [&](int x, int y) {
-    return last_lift_[l_e * num_edges + x] > last_lift_[l_e * num_edges + y];
-  });
+  auto last_lift = [&](int x) {
+    const auto it = last_lift_.find(lift_key(l_e, x));
+    return it == last_lift_.end() ? 0.0f : it->second;
+  };
+  std::stable_sort(stale.begin(), stale.end(), [&](int x, int y) { return last_lift(x) > last_lift(y); });
   auto before = [&](int x) { return parent_candidates.paths[x]->length; };
   for (int x : stale) candidates.paths[x].reset();
   double bound = e.cost();
@@ -534,7 +540,6 @@ BranchAndBoundResult BranchAndBound::run() {
   result_.threads = threads;
   if (settings_.greedy_init) run_greedy();
 
-  last_lift_.assign(static_cast<size_t>(embedding_.num_layout_edges()) * embedding_.num_layout_edges(), 0.0f);
   std::vector<Worker> workers;
   workers.reserve(threads);
   for (int t = 0; t < threads; ++t) workers.emplace_back(embedding_, states_);
@@ -575,7 +580,7 @@ BranchAndBoundResult BranchAndBound::run() {
       result_.duplicates_skipped += expansions[b].duplicates;
       for (auto& s : expansions[b].solutions) offer(std::move(s), "branch-and-bound");
       for (auto& c : expansions[b].children) push(std::move(c));
-      for (const Lift& l : expansions[b].lifts) last_lift_[l.inserted * embedding_.num_layout_edges() + l.traced] = l.amount;
+      for (const Lift& l : expansions[b].lifts) last_lift_[lift_key(l.inserted, l.traced)] = l.amount;
       release(batch[b]);
     }
     note_bounds();
