@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstring>
+#include <iterator>
 #include <optional>
 #include <queue>
 #include <thread>
@@ -280,13 +281,20 @@ private:
 
 void BranchAndBound::run_greedy() {
   const auto t = Clock::now();
-  for (auto algo : {GreedyAlgorithm::ShortestFirst, GreedyAlgorithm::Praun, GreedyAlgorithm::Kraevoy,
-                    GreedyAlgorithm::Schreiner}) {
+  const GreedyAlgorithm orders[] = {GreedyAlgorithm::ShortestFirst, GreedyAlgorithm::Praun, GreedyAlgorithm::Kraevoy,
+                                    GreedyAlgorithm::Schreiner};
+  const int num_orders = static_cast<int>(std::size(orders));
+  for (int k = 0; k < num_orders; ++k) {
     if (remaining() <= 0) break;
+    const GreedyAlgorithm algo = orders[k];
     Embedding trial = embedding_;
     GreedyOptions options;
     options.algorithm = algo;
-    options.time_limit_s = remaining();
+    // An equal share of what is left, so that one slow order cannot use up
+    // the limit before the others have run (Praun's weighted searches took
+    // 5 s of a 4 s limit on sphere20k under the sanitizers, where Kraevoy
+    // needed 0.7 s).
+    options.time_limit_s = remaining() / (num_orders - k);
     const GreedyResult r = embed_greedy(trial, options);
     if (!r.complete) continue;
     result_.greedy_costs.push_back({to_string(algo), r.cost});
