@@ -11,8 +11,10 @@ trap 'rm -rf "$work"' EXIT
 fish="$src/examples/fish"
 "$bin/make-collection" "$fish/fish.obj" "$fish/fish_layout.obj" --count 3 --seed 2 --out "$work/c" > /dev/null
 cd "$work"
+# 10 s per model: under the sanitizers, with two jobs and other tests
+# running, 3 s left the greedy start of two fish without an incumbent.
 "$snakemake" -s "$src/apps/workflow/Snakefile" --cores 2 --quiet --config layout="$fish/fish_layout.obj" \
-  models="$work/c/models" landmarks="$work/c/landmarks" out="$work/run" bin="$bin" time_limit=3
+  models="$work/c/models" landmarks="$work/c/landmarks" out="$work/run" bin="$bin" time_limit=10
 for k in 0 1 2; do
   test -f "$work/run/status/fish_$k.json" || { echo "no status for fish_$k"; exit 1; }
 done
