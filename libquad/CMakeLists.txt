@@ -2,6 +2,9 @@ add_library(quad
   src/patch_parametrization.cpp
   src/quad_mesh.cpp
   src/quality.cpp
+  src/quad_relaxation.cpp
+  src/seamless_parametrization.cpp
+  src/distortion_solver.cpp
 )
 add_library(quad::quad ALIAS quad)
 target_include_directories(quad PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -1,6 +1,8 @@
 #include "quad/quad_mesh.hpp"
 
 #include "quad/patch_parametrization.hpp"
+#include "quad/quad_relaxation.hpp"
+#include "quad/seamless_parametrization.hpp"
 
 #include "embed/errors.hpp"
 
@@ -8,7 +10,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <cmath>
+#include <map>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 
 namespace quad {
@@ -142,8 +146,7 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
   const int num_f = static_cast<int>(layout.n_faces());
   const embed::RefinableMesh& mesh = network.mesh;
   QuadMeshResult result;
-  const PatchMesh patch_mesh = make_patch_mesh(network);
-  result.dividing_edges_split = patch_mesh.dividing_edges_split;
+  PatchMesh patch_mesh;
 
   // Corners: every vertex but interior ones of valence 2. Chains: the sides
   // between corners, numbered in the order of their first edge, so that a
@@ -229,16 +232,24 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
       curve.p.push_back(corners[(first + k) % n]);
       fs.curve.push_back(std::move(curve));
     }
-    maps.emplace_back(patch_mesh, l_f.idx(), corners);
-    if (maps.back().map().weights == embed::DiskMapWeights::Uniform) {
-      ++result.uniform_weight_patches;
-      result.notices.push_back("patch of layout face " + std::to_string(l_f.idx()) +
-                               ": mean-value map folded; used uniform weights");
-    }
   }
 
   // The quad layout: sub-patches, their sides and the segments they share.
   const bool split = std::any_of(face_sides.begin(), face_sides.end(), [](const FaceSides& fs) { return fs.chain.size() != 4; });
+  // A split layout's sub-patches are cut out of each face's polygon map; a
+  // quad layout is parametrized seamlessly once the counts are known.
+  if (split) {
+    patch_mesh = make_patch_mesh(network);
+    for (int f = 0; f < num_f; ++f) {
+      const int n = static_cast<int>(layout.valence(layout.face_handle(f)));
+      maps.emplace_back(patch_mesh, f, regular_polygon(n));
+      if (maps.back().map().weights == embed::DiskMapWeights::Uniform) {
+        ++result.uniform_weight_patches;
+        result.notices.push_back("patch of layout face " + std::to_string(f) +
+                                 ": mean-value map folded; used uniform weights");
+      }
+    }
+  }
   QuadLayout& quad_layout = result.layout;
   quad_layout.split = split;
   quad_layout.num_nodes = split ? num_v + num_c + num_f : num_v;
@@ -409,14 +420,65 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
     for (int c = 0; c < num_c; ++c) qm.node_points[num_v + c] = add_point(chain_point(mesh, chains[c], 0.5));
     for (int f = 0; f < num_f; ++f) qm.node_points[num_v + num_c + f] = add_point(*maps[f].lift({0, 0}));
   }
+  std::optional<SeamlessParametrization> seamless;
+  // Per chain of a quad layout: a face with that side, which side, and whether it runs along the chain.
+  std::vector<std::array<int, 3>> chain_face_side(num_c, {-1, -1, 0});
+  if (!split) {
+    double rectangle_area = 0, surface_area = 0;
+    for (const auto& s : sub_patches)
+      rectangle_area += double(counts[chord[s.sides[0].segment]]) * counts[chord[s.sides[1].segment]];
+    for (int t = 0; t < mesh.num_faces(); ++t)
+      if (network.face_patch[t] >= 0) surface_area += 0.5 * mesh.face_area_normal(t).norm();
+    SeamlessSettings settings;
+    // One plane unit per quad edge, scaled so that the rectangles' total area is the surface's.
+    settings.unit_length = std::sqrt(surface_area / rectangle_area);
+    patch_mesh = make_patch_mesh(network);
+    std::vector<RectanglePatch> rectangles(num_f);
+    for (int f = 0; f < num_f; ++f) {
+      const FaceSides& fs = face_sides[f];
+      const SubPatch& s = sub_patches[f];
+      RectanglePatch& r = rectangles[f];
+      r.layout_face = f;
+      r.width = counts[chord[s.sides[0].segment]];
+      r.height = counts[chord[s.sides[1].segment]];
+      const auto& loop = patch_mesh.boundary[f];
+      for (int k = 0; k < 4; ++k) {
+        r.loop_corner[k] = static_cast<int>(std::find(loop.begin(), loop.end(), network.landmarks[fs.corner_vertex[k]]) - loop.begin());
+        if (chain_face_side[fs.chain[k]][0] < 0) chain_face_side[fs.chain[k]] = {f, k, fs.forward[k]};
+      }
+    }
+    seamless.emplace(patch_mesh, std::move(rectangles), settings);
+    result.parametrization_energy = {seamless->energy().front(), seamless->energy().back()};
+    result.parametrization_iterations = static_cast<int>(seamless->energy().size()) - 1;
+  }
+  auto rectangle_corner = [&](int f, int k) -> Eigen::Vector2d {
+    const SubPatch& s = sub_patches[f];
+    const double a = counts[chord[s.sides[0].segment]], b = counts[chord[s.sides[1].segment]];
+    const Eigen::Vector2d corner[4] = {{0, 0}, {a, 0}, {a, b}, {0, b}};
+    return corner[k % 4];
+  };
+  auto lift_seamless = [&](int f, const Eigen::Vector2d& uv, int* hint) {
+    const auto p = seamless->lift(f, uv, hint);
+    if (!p)
+      throw std::runtime_error("quad mesh: the point (" + std::to_string(uv.x()) + ", " + std::to_string(uv.y()) +
+                               ") of layout face " + std::to_string(f) + " is on no triangle of the parametrization");
+    return *p;
+  };
+
+  result.dividing_edges_split = patch_mesh.dividing_edges_split;
   std::vector<std::vector<int>> segment_points(segments.size());
   for (size_t i = 0; i < segments.size(); ++i) {
     const Segment& seg = segments[i];
     const int n = counts[chord[i]];
-    int hint = 0;
+    int hint = -1;
     for (int k = 1; k < n; ++k) {
       const double s = double(k) / n;
-      if (seg.chain >= 0) {
+      if (seamless) {
+        const auto [f, side, forward] = chain_face_side[seg.chain];
+        const Eigen::Vector2d from = rectangle_corner(f, forward ? side : side + 1);
+        const Eigen::Vector2d to = rectangle_corner(f, forward ? side + 1 : side);
+        segment_points[i].push_back(add_point(lift_seamless(f, from + s * (to - from), &hint)));
+      } else if (seg.chain >= 0) {
         segment_points[i].push_back(add_point(chain_point(mesh, chains[seg.chain], seg.t0 + s * (seg.t1 - seg.t0))));
       } else {
         const auto p = maps[seg.face].lift(seg.uv0 + s * (seg.uv1 - seg.uv0), &hint);
@@ -448,7 +510,9 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
         else if (right) at(i, j) = side_point(1, j, b);
         else if (top) at(i, j) = side_point(2, a - i, a);
         else if (left) at(i, j) = side_point(3, b - j, b);
-        else {
+        else if (seamless) {
+          at(i, j) = add_point(lift_seamless(s.face, Eigen::Vector2d(i, j), &hint));
+        } else {
           const double u = double(i) / a, v = double(j) / b;
           const Eigen::Vector2d uv = s.coons(u, v);
           const auto p = maps[s.face].lift(uv, &hint);
@@ -462,6 +526,19 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
         qm.quads.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
         qm.quad_patch.push_back(static_cast<int>(sp));
       }
+  }
+  if (options.relax) {
+    std::vector<char> pinned(qm.points.size(), 0);
+    for (int p : qm.node_points)
+      if (p >= 0) pinned[p] = 1;
+    std::map<std::pair<int, int>, int> edge_uses;
+    for (const auto& q : qm.quads)
+      for (int k = 0; k < 4; ++k) ++edge_uses[std::minmax(q[k], q[(k + 1) % 4])];
+    for (const auto& [edge, uses] : edge_uses)
+      if (uses == 1) pinned[edge.first] = pinned[edge.second] = 1;
+    std::vector<char> in_surface(mesh.num_faces());
+    for (int f = 0; f < mesh.num_faces(); ++f) in_surface[f] = network.face_patch[f] >= 0;
+    result.relaxation = relax_quads(qm, mesh, in_surface, pinned);
   }
   return result;
 }

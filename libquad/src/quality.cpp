@@ -34,22 +34,30 @@ double max_distance(const std::vector<Triangle>& triangles, const Tree& tree) {
 
 }  // namespace
 
+std::array<double, 4> corner_scaled_jacobians(const QuadMesh& mesh, int quad) {
+  const auto& q = mesh.quads[quad];
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  for (int v : q) n += mesh.point_normals[v];
+  n.normalize();
+  std::array<double, 4> corners;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector3d& p = mesh.points[q[k]];
+    const Eigen::Vector3d a = mesh.points[q[(k + 1) % 4]] - p, b = mesh.points[q[(k + 3) % 4]] - p;
+    const double denom = a.norm() * b.norm();
+    corners[k] = denom > 0 ? a.cross(b).dot(n) / denom : 0.0;
+  }
+  return corners;
+}
+
+double scaled_jacobian(const QuadMesh& mesh, int quad) {
+  const auto corners = corner_scaled_jacobians(mesh, quad);
+  return *std::min_element(corners.begin(), corners.end());
+}
+
 std::vector<double> scaled_jacobians(const QuadMesh& mesh) {
   std::vector<double> result;
   result.reserve(mesh.quads.size());
-  for (const auto& q : mesh.quads) {
-    Eigen::Vector3d n = Eigen::Vector3d::Zero();
-    for (int v : q) n += mesh.point_normals[v];
-    n.normalize();
-    double worst = 1;
-    for (int k = 0; k < 4; ++k) {
-      const Eigen::Vector3d& p = mesh.points[q[k]];
-      const Eigen::Vector3d a = mesh.points[q[(k + 1) % 4]] - p, b = mesh.points[q[(k + 3) % 4]] - p;
-      const double denom = a.norm() * b.norm();
-      worst = std::min(worst, denom > 0 ? a.cross(b).dot(n) / denom : 0.0);
-    }
-    result.push_back(worst);
-  }
+  for (size_t q = 0; q < mesh.quads.size(); ++q) result.push_back(scaled_jacobian(mesh, static_cast<int>(q)));
   return result;
 }
 

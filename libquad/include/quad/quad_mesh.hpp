@@ -28,6 +28,8 @@ struct QuadMeshOptions {
   /// If > 0, choose the edge length so that the quad count is as close to
   /// this as the integer counts allow (edge_length is then ignored).
   int faces = 0;
+  /// Relax the vertices around poor quads on the surface (quad_relaxation.hpp).
+  bool relax = true;
 };
 
 /// The quad layout the mesh is built on: the input layout, or its n-gon split.
@@ -40,6 +42,13 @@ struct QuadLayout {
   std::vector<std::array<int, 4>> patches;
   std::vector<int> patch_face;  ///< layout face each sub-patch lies in
   int num_nodes = 0;
+};
+
+/// What the final relaxation (quad_relaxation.hpp) did.
+struct RelaxationResult {
+  int moves = 0;                ///< accepted vertex moves, over all rounds
+  int inverted_before = 0, inverted_after = 0;
+  double min_scaled_jacobian_before = 0, min_scaled_jacobian_after = 0;
 };
 
 /// A conforming quad mesh and how it relates to the layout.
@@ -60,6 +69,12 @@ struct QuadMeshResult {
   double edge_length = 0;  ///< the edge length the counts were chosen from
   int uniform_weight_patches = 0;  ///< patches whose mean-value map folded
   int dividing_edges_split = 0;
+  /// Quad layouts: the seamless parametrization's mean symmetric Dirichlet
+  /// energy (4 = isometric) at the start (Tutte onto the rectangles) and at
+  /// the end, and its Newton iterations. Zero for split layouts.
+  std::array<double, 2> parametrization_energy{};
+  int parametrization_iterations = 0;
+  RelaxationResult relaxation;
   std::vector<std::string> notices;  ///< fallbacks taken, for the user
 };
 
@@ -91,6 +106,9 @@ struct QuadQuality {
 /// Scaled Jacobian of each quad: min over corners of
 /// ((e_next x e_prev) . n) / (|e_next| |e_prev|), n the mean target normal of its points.
 std::vector<double> scaled_jacobians(const QuadMesh& mesh);
+/// The same for one quad, and per corner.
+double scaled_jacobian(const QuadMesh& mesh, int quad);
+std::array<double, 4> corner_scaled_jacobians(const QuadMesh& mesh, int quad);
 
 /// `refined_target` and `refined_face_patch` as in embed::PathNetwork: faces
 /// outside every patch (beyond a disk layout) are not part of the Hausdorff

@@ -1,0 +1,82 @@
+#pragma once
+// Injective, distortion-minimizing maps of triangles into the plane:
+// projected Newton (Teran et al. 2005: each triangle's Hessian projected
+// onto the positive semi-definite cone) with a line search capped before the
+// first step that would invert a triangle (Smith & Schaefer 2015). Every
+// iterate is injective triangle by triangle if the start is, and the energy
+// never increases.
+//
+// The energy per triangle, J its Jacobian (rest shape -> plane):
+//   f(J) = (1 - c) SD(J) + c MIPS(J),   SD = |J|^2 + |J^-1|^2,  MIPS = 2 |J|^2 / det J
+// (both 4 at a rotation), measured per unit of rest area with weight 1 - p
+// and per unit of plane area with weight p: (1 - p) f + p f det J.
+// c = p = 0 is the symmetric Dirichlet energy. For quads, angles count more
+// than areas (c), and the plane is what the grid samples (p): a small piece
+// of surface blown up around a layout corner costs what it spoils.
+//
+// A corner's position is an affine function of one free 2D variable (a
+// rotation by quarter turns, then a translation) or a constant. That covers
+// plain charts (identity), seamless charts whose copies of one vertex are
+// related by the layout's transition functions, and pinned corners.
+#include <Eigen/Core>
+#include <array>
+#include <functional>
+#include <vector>
+
+namespace quad {
+
+/// Position of a triangle corner: R^quarter_turns * x[variable] + offset,
+/// or `offset` alone when variable is -1 (pinned).
+struct CornerSource {
+  int variable = -1;
+  int quarter_turns = 0;  ///< counter-clockwise, 0..3
+  Eigen::Vector2d offset = Eigen::Vector2d::Zero();
+};
+
+/// The problem: every triangle's rest shape (its 3D corners, already in the
+/// units wanted in the plane) and where its three planar corners come from.
+/// Rest triangles with (nearly) no area carry no energy but still must not
+/// invert.
+struct DistortionProblem {
+  std::vector<std::array<Eigen::Vector3d, 3>> rest;
+  std::vector<std::array<CornerSource, 3>> corners;
+  int num_variables = 0;
+};
+
+struct DistortionSettings {
+  double conformal_weight = 0;   ///< c above
+  double plane_area_weight = 0;  ///< p above
+  int max_iterations = 200;
+  /// Stop when an iteration lowers the energy by less than this fraction.
+  double relative_tolerance = 1e-8;
+  /// Called after every iteration with its number, the energy and the variables.
+  std::function<void(int iteration, double energy, const std::vector<Eigen::Vector2d>& x)> progress;
+};
+
+struct DistortionResult {
+  std::vector<Eigen::Vector2d> x;
+  /// Area-weighted mean energy (4 for an isometry), at the start and after every iteration.
+  std::vector<double> energy;
+  bool converged = false;
+};
+
+/// The rotation by `turns` quarter turns counter-clockwise.
+Eigen::Matrix2d quarter_turn(int turns);
+
+/// Planar position of one corner under variables `x`.
+Eigen::Vector2d corner_position(const CornerSource& corner, const std::vector<Eigen::Vector2d>& x);
+
+/// The energy above, as the solver sees it (area-weighted mean); infinity if
+/// a triangle is not strictly positively oriented in floating point.
+double distortion_energy(const DistortionProblem& problem, const std::vector<Eigen::Vector2d>& x,
+                         const DistortionSettings& settings = {});
+
+/// Triangles that are not strictly counter-clockwise, by exact predicates.
+int count_inverted(const DistortionProblem& problem, const std::vector<Eigen::Vector2d>& x);
+
+/// Minimizes the energy from `start`.
+/// @throw std::invalid_argument if `start` inverts a triangle or has the wrong size.
+DistortionResult minimize_distortion(const DistortionProblem& problem, std::vector<Eigen::Vector2d> start,
+                                     const DistortionSettings& settings = {});
+
+}  // namespace quad

@@ -1,0 +1,300 @@
+#include "quad/distortion_solver.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <cstdlib>
+
+namespace quad {
+
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+/// A triangle's rest shape as the inverse of its edge matrix in a local
+/// orthonormal frame, and its share of the total rest area (0 for slivers
+/// whose inverse would be meaningless).
+struct RestShape {
+  Eigen::Matrix2d inverse = Eigen::Matrix2d::Zero();
+  double weight = 0;
+};
+
+std::vector<RestShape> rest_shapes(const DistortionProblem& problem) {
+  std::vector<RestShape> shapes(problem.rest.size());
+  std::vector<double> areas(problem.rest.size(), 0);
+  double total = 0;
+  for (size_t t = 0; t < problem.rest.size(); ++t) {
+    const auto& p = problem.rest[t];
+    areas[t] = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
+    total += areas[t];
+  }
+  if (!(total > 0)) throw std::invalid_argument("distortion solver: the rest triangles have no area");
+  const double min_area = 1e-12 * total / problem.rest.size();
+  for (size_t t = 0; t < problem.rest.size(); ++t) {
+    if (areas[t] <= min_area) continue;
+    const auto& p = problem.rest[t];
+    const Eigen::Vector3d e1 = p[1] - p[0], e2 = p[2] - p[0];
+    const double l1 = e1.norm();
+    Eigen::Matrix2d edges;
+    edges << l1, e1.dot(e2) / l1, 0, 2 * areas[t] / l1;
+    shapes[t].inverse = edges.inverse();
+    shapes[t].weight = areas[t] / total;
+  }
+  return shapes;
+}
+
+/// Columns: the planar edge vectors c1 - c0 and c2 - c0.
+Eigen::Matrix2d edge_matrix(const std::array<Eigen::Vector2d, 3>& c) {
+  Eigen::Matrix2d m;
+  m.col(0) = c[1] - c[0];
+  m.col(1) = c[2] - c[0];
+  return m;
+}
+
+std::array<Eigen::Vector2d, 3> triangle_corners(const DistortionProblem& problem, size_t t,
+                                                const std::vector<Eigen::Vector2d>& x) {
+  return {corner_position(problem.corners[t][0], x), corner_position(problem.corners[t][1], x),
+          corner_position(problem.corners[t][2], x)};
+}
+
+/// The energy of one Jacobian (see the header) with its gradient and its
+/// Hessian projected onto the positive semi-definite cone, all with respect
+/// to (J00, J01, J10, J11).
+struct LocalEnergy {
+  double value;
+  Eigen::Vector4d gradient;
+  Eigen::Matrix4d hessian;
+};
+
+double local_value(const Eigen::Matrix2d& jacobian, const DistortionSettings& settings) {
+  const double s = jacobian.squaredNorm(), det = jacobian.determinant();
+  const double c = settings.conformal_weight, p = settings.plane_area_weight;
+  const double f = (1 - c) * s * (1 + 1 / (det * det)) + c * 2 * s / det;
+  return (1 - p) * f + p * f * det;
+}
+
+LocalEnergy local_energy(const Eigen::Matrix2d& jacobian, const DistortionSettings& settings) {
+  const Eigen::Vector4d j(jacobian(0, 0), jacobian(0, 1), jacobian(1, 0), jacobian(1, 1));
+  const double s = j.squaredNorm();
+  const double det = jacobian.determinant();
+  const Eigen::Vector4d ddet(j[3], -j[2], -j[1], j[0]);
+  Eigen::Matrix4d hdet = Eigen::Matrix4d::Zero();
+  hdet(0, 3) = hdet(3, 0) = 1;
+  hdet(1, 2) = hdet(2, 1) = -1;
+  const double inv1 = 1 / det, inv2 = inv1 * inv1, inv3 = inv2 * inv1, inv4 = inv2 * inv2;
+  const double c = settings.conformal_weight, p = settings.plane_area_weight;
+  const Eigen::Matrix4d jd = j * ddet.transpose() + ddet * j.transpose();
+  const Eigen::Matrix4d dd = ddet * ddet.transpose();
+  const Eigen::Matrix4d identity = Eigen::Matrix4d::Identity();
+  // f = (1 - c) s (1 + 1/det^2) + c 2 s / det
+  const double f = (1 - c) * s * (1 + inv2) + c * 2 * s * inv1;
+  const Eigen::Vector4d gf = (1 - c) * (2 * (1 + inv2) * j - 2 * s * inv3 * ddet) + c * 2 * (2 * inv1 * j - s * inv2 * ddet);
+  const Eigen::Matrix4d hf = (1 - c) * (2 * (1 + inv2) * identity - 4 * inv3 * jd + s * (6 * inv4 * dd - 2 * inv3 * hdet)) +
+                             c * 2 * (2 * inv1 * identity - 2 * inv2 * jd + 2 * s * inv3 * dd - s * inv2 * hdet);
+  // (1 - p) f + p f det
+  LocalEnergy e;
+  e.value = (1 - p) * f + p * f * det;
+  e.gradient = (1 - p) * gf + p * (gf * det + f * ddet);
+  const Eigen::Matrix4d h = (1 - p) * hf + p * (hf * det + gf * ddet.transpose() + ddet * gf.transpose() + f * hdet);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(h);
+  e.hessian = eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() * eigen.eigenvectors().transpose();
+  return e;
+}
+
+/// d vec(J) / d (u0, v0, u1, v1, u2, v2) for J = edge_matrix * inverse.
+Eigen::Matrix<double, 4, 6> jacobian_derivative(const Eigen::Matrix2d& inverse) {
+  const Eigen::Vector2d c[3] = {-(inverse.row(0) + inverse.row(1)).transpose(), inverse.row(0).transpose(),
+                                inverse.row(1).transpose()};
+  Eigen::Matrix<double, 4, 6> b = Eigen::Matrix<double, 4, 6>::Zero();
+  for (int k = 0; k < 3; ++k) {
+    b(0, 2 * k) = c[k][0];
+    b(1, 2 * k) = c[k][1];
+    b(2, 2 * k + 1) = c[k][0];
+    b(3, 2 * k + 1) = c[k][1];
+  }
+  return b;
+}
+
+/// Largest t such that no triangle degenerates on [0, t) moving along `direction`.
+double max_injective_step(const DistortionProblem& problem, const std::vector<Eigen::Vector2d>& x,
+                          const std::vector<Eigen::Vector2d>& direction) {
+  double t_max = kInfinity;
+  for (size_t t = 0; t < problem.corners.size(); ++t) {
+    std::array<Eigen::Vector2d, 3> d;
+    for (int k = 0; k < 3; ++k) {
+      const CornerSource& c = problem.corners[t][k];
+      d[k] = c.variable < 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d(quarter_turn(c.quarter_turns) * direction[c.variable]);
+    }
+    const Eigen::Matrix2d e = edge_matrix(triangle_corners(problem, t, x)), de = edge_matrix(d);
+    // det(e + t de) = a t^2 + b t + c
+    const double a = de.determinant();
+    const double b = e(0, 0) * de(1, 1) + de(0, 0) * e(1, 1) - e(0, 1) * de(1, 0) - de(0, 1) * e(1, 0);
+    const double c = e.determinant();
+    double root = kInfinity;
+    if (std::abs(a) < 1e-300 * std::max(1.0, std::abs(b))) {
+      if (b < 0) root = -c / b;
+    } else {
+      const double disc = b * b - 4 * a * c;
+      if (disc >= 0) {
+        // Numerically stable roots of the quadratic.
+        const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+        for (double r : {q / a, q != 0 ? c / q : kInfinity})
+          if (r > 0) root = std::min(root, r);
+      }
+    }
+    t_max = std::min(t_max, root);
+  }
+  return t_max;
+}
+
+double energy_of(const DistortionProblem& problem, const std::vector<RestShape>& shapes,
+                 const std::vector<Eigen::Vector2d>& x, const DistortionSettings& settings) {
+  double energy = 0;
+  for (size_t t = 0; t < problem.rest.size(); ++t) {
+    const Eigen::Matrix2d e = edge_matrix(triangle_corners(problem, t, x));
+    if (!(e.determinant() > 0)) return kInfinity;
+    if (shapes[t].weight > 0) energy += shapes[t].weight * local_value(e * shapes[t].inverse, settings);
+  }
+  return energy;
+}
+
+}  // namespace
+
+Eigen::Matrix2d quarter_turn(int turns) {
+  switch (((turns % 4) + 4) % 4) {
+    case 0: return Eigen::Matrix2d::Identity();
+    case 1: return (Eigen::Matrix2d() << 0, -1, 1, 0).finished();
+    case 2: return -Eigen::Matrix2d::Identity();
+    default: return (Eigen::Matrix2d() << 0, 1, -1, 0).finished();
+  }
+}
+
+Eigen::Vector2d corner_position(const CornerSource& corner, const std::vector<Eigen::Vector2d>& x) {
+  if (corner.variable < 0) return corner.offset;
+  return quarter_turn(corner.quarter_turns) * x[corner.variable] + corner.offset;
+}
+
+double distortion_energy(const DistortionProblem& problem, const std::vector<Eigen::Vector2d>& x,
+                         const DistortionSettings& settings) {
+  return energy_of(problem, rest_shapes(problem), x, settings);
+}
+
+int count_inverted(const DistortionProblem& problem, const std::vector<Eigen::Vector2d>& x) {
+  int inverted = 0;
+  for (size_t t = 0; t < problem.corners.size(); ++t) {
+    const auto c = triangle_corners(problem, t, x);
+    if (CGAL::orientation(Kernel::Point_2(c[0].x(), c[0].y()), Kernel::Point_2(c[1].x(), c[1].y()),
+                          Kernel::Point_2(c[2].x(), c[2].y())) != CGAL::LEFT_TURN)
+      ++inverted;
+  }
+  return inverted;
+}
+
+DistortionResult minimize_distortion(const DistortionProblem& problem, std::vector<Eigen::Vector2d> start,
+                                     const DistortionSettings& settings) {
+  if (static_cast<int>(start.size()) != problem.num_variables)
+    throw std::invalid_argument("distortion solver: " + std::to_string(start.size()) + " start values for " +
+                                std::to_string(problem.num_variables) + " variables");
+  if (const int inverted = count_inverted(problem, start); inverted > 0)
+    throw std::invalid_argument("distortion solver: the start inverts " + std::to_string(inverted) + " triangles");
+  const std::vector<RestShape> shapes = rest_shapes(problem);
+  std::vector<Eigen::Matrix<double, 4, 6>> derivatives(shapes.size());
+  for (size_t t = 0; t < shapes.size(); ++t) derivatives[t] = jacobian_derivative(shapes[t].inverse);
+
+  DistortionResult result;
+  result.x = std::move(start);
+  double energy = energy_of(problem, shapes, result.x, settings);
+  result.energy.push_back(energy);
+  const int n = problem.num_variables;
+  if (n == 0) {
+    result.converged = true;
+    return result;
+  }
+
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  bool pattern_analyzed = false;
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int iteration = 1; iteration <= settings.max_iterations; ++iteration) {
+    Eigen::VectorXd gradient = Eigen::VectorXd::Zero(2 * n);
+    entries.clear();
+    for (size_t t = 0; t < shapes.size(); ++t) {
+      if (shapes[t].weight == 0) continue;
+      const Eigen::Matrix2d j = edge_matrix(triangle_corners(problem, t, result.x)) * shapes[t].inverse;
+      const LocalEnergy local = local_energy(j, settings);
+      const Eigen::Matrix<double, 6, 1> g = shapes[t].weight * derivatives[t].transpose() * local.gradient;
+      const Eigen::Matrix<double, 6, 6> h = shapes[t].weight * derivatives[t].transpose() * local.hessian * derivatives[t];
+      for (int a = 0; a < 3; ++a) {
+        const CornerSource& ca = problem.corners[t][a];
+        if (ca.variable < 0) continue;
+        const Eigen::Matrix2d ra = quarter_turn(ca.quarter_turns);
+        gradient.segment<2>(2 * ca.variable) += ra.transpose() * g.segment<2>(2 * a);
+        for (int b = 0; b < 3; ++b) {
+          const CornerSource& cb = problem.corners[t][b];
+          if (cb.variable < 0) continue;
+          const Eigen::Matrix2d block = ra.transpose() * h.block<2, 2>(2 * a, 2 * b) * quarter_turn(cb.quarter_turns);
+          for (int r = 0; r < 2; ++r)
+            for (int c = 0; c < 2; ++c) entries.emplace_back(2 * ca.variable + r, 2 * cb.variable + c, block(r, c));
+        }
+      }
+    }
+    // Variables that no weighted triangle touches still need a pivot.
+    double diagonal_scale = 0;
+    for (const auto& e : entries)
+      if (e.row() == e.col()) diagonal_scale = std::max(diagonal_scale, std::abs(e.value()));
+    double regularization = 1e-10 * std::max(diagonal_scale, 1e-300);
+    Eigen::SparseMatrix<double> hessian(2 * n, 2 * n);
+    hessian.setFromTriplets(entries.begin(), entries.end());
+    Eigen::VectorXd step;
+    for (int attempt = 0; attempt < 8; ++attempt, regularization *= 100) {
+      Eigen::SparseMatrix<double> regularized = hessian;
+      for (int i = 0; i < 2 * n; ++i) regularized.coeffRef(i, i) += regularization;
+      if (!pattern_analyzed) {
+        solver.analyzePattern(regularized);
+        pattern_analyzed = true;
+      }
+      solver.factorize(regularized);
+      if (solver.info() != Eigen::Success) continue;
+      step = solver.solve(-gradient);
+      if (solver.info() == Eigen::Success && step.allFinite() && step.dot(gradient) < 0) break;
+      step.resize(0);
+    }
+    if (step.size() == 0) step = -gradient;  // the Hessian failed: fall back to steepest descent
+
+    std::vector<Eigen::Vector2d> direction(n);
+    for (int i = 0; i < n; ++i) direction[i] = step.segment<2>(2 * i);
+    const double slope = step.dot(gradient);
+    double alpha = std::min(1.0, 0.8 * max_injective_step(problem, result.x, direction));
+    std::vector<Eigen::Vector2d> trial(n);
+    double trial_energy = kInfinity;
+    for (int halving = 0; halving < 40; ++halving, alpha *= 0.5) {
+      for (int i = 0; i < n; ++i) trial[i] = result.x[i] + alpha * direction[i];
+      trial_energy = energy_of(problem, shapes, trial, settings);
+      if (trial_energy <= energy + 1e-4 * alpha * slope && count_inverted(problem, trial) == 0) break;
+      trial_energy = kInfinity;
+    }
+    if (!(trial_energy < energy)) {  // no step lowers the energy any more
+      result.converged = true;
+      break;
+    }
+    const double decrease = energy - trial_energy;
+    result.x = trial;
+    energy = trial_energy;
+    result.energy.push_back(energy);
+    if (settings.progress) settings.progress(iteration, energy, result.x);
+    if (decrease < settings.relative_tolerance * energy) {
+      result.converged = true;
+      break;
+    }
+  }
+  return result;
+}
+
+}  // namespace quad

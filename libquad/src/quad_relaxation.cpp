@@ -1,0 +1,165 @@
+#include "quad/quad_relaxation.hpp"
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Simple_cartesian.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace quad {
+
+namespace {
+
+using K = CGAL::Simple_cartesian<double>;
+using Triangle = K::Triangle_3;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<K, std::vector<Triangle>::const_iterator>>>;
+
+Eigen::Vector3d vector(const K::Point_3& p) { return {p.x(), p.y(), p.z()}; }
+
+/// The surface near a point: the closest point and the normal there,
+/// interpolated from the vertex normals of its face.
+class Surface {
+public:
+  Surface(const embed::RefinableMesh& mesh, const std::vector<char>& face_in_surface) : mesh_(mesh) {
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+      if (!face_in_surface[f]) continue;
+      const auto v = mesh.face_vertices(f);
+      auto p = [&](int k) { return K::Point_3(mesh.position(v[k]).x(), mesh.position(v[k]).y(), mesh.position(v[k]).z()); };
+      triangles_.emplace_back(p(0), p(1), p(2));
+      faces_.push_back(f);
+    }
+    tree_.insert(triangles_.begin(), triangles_.end());
+    tree_.accelerate_distance_queries();
+  }
+
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> project(const Eigen::Vector3d& p) const {
+    const auto [closest, primitive] = tree_.closest_point_and_primitive(K::Point_3(p.x(), p.y(), p.z()));
+    const Eigen::Vector3d q = vector(closest);
+    const int f = faces_[primitive - triangles_.begin()];
+    const auto v = mesh_.face_vertices(f);
+    const Eigen::Vector3d a = mesh_.position(v[0]), b = mesh_.position(v[1]), c = mesh_.position(v[2]);
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    const double area2 = n.squaredNorm();
+    Eigen::Vector3d normal = n.normalized();
+    if (area2 > 0) {
+      const double wa = (c - b).cross(q - b).dot(n) / area2, wb = (a - c).cross(q - c).dot(n) / area2;
+      const Eigen::Vector3d smooth = wa * mesh_.vertex_normal(v[0]).normalized() +
+                                     wb * mesh_.vertex_normal(v[1]).normalized() +
+                                     (1 - wa - wb) * mesh_.vertex_normal(v[2]).normalized();
+      if (smooth.norm() > 1e-12) normal = smooth.normalized();
+    }
+    return {q, normal};
+  }
+
+private:
+  const embed::RefinableMesh& mesh_;
+  std::vector<Triangle> triangles_;
+  std::vector<int> faces_;
+  Tree tree_;
+};
+
+}  // namespace
+
+RelaxationResult relax_quads(QuadMesh& mesh, const embed::RefinableMesh& surface_mesh,
+                             const std::vector<char>& face_in_surface, const std::vector<char>& pinned,
+                             const RelaxationOptions& options) {
+  RelaxationResult result;
+  const int num_points = static_cast<int>(mesh.points.size());
+  std::vector<std::vector<int>> quads_at(num_points);
+  std::vector<std::set<int>> neighbours(num_points);
+  for (size_t q = 0; q < mesh.quads.size(); ++q)
+    for (int k = 0; k < 4; ++k) {
+      quads_at[mesh.quads[q][k]].push_back(static_cast<int>(q));
+      neighbours[mesh.quads[q][k]].insert(mesh.quads[q][(k + 1) % 4]);
+      neighbours[mesh.quads[q][k]].insert(mesh.quads[q][(k + 3) % 4]);
+    }
+  std::vector<double> quality = scaled_jacobians(mesh);
+  auto count_inverted = [&] { return static_cast<int>(std::count_if(quality.begin(), quality.end(), [](double j) { return j <= 0; })); };
+  result.inverted_before = count_inverted();
+  result.min_scaled_jacobian_before = quality.empty() ? 0 : *std::min_element(quality.begin(), quality.end());
+  const Surface surface(surface_mesh, face_in_surface);
+
+  for (int round = 0; round < options.rounds; ++round) {
+    std::vector<char> active(num_points, 0);
+    for (size_t q = 0; q < mesh.quads.size(); ++q)
+      if (quality[q] < options.poor_quality)
+        for (int v : mesh.quads[q]) active[v] = 1;
+    for (int ring = 0; ring < options.rings; ++ring) {
+      std::vector<char> grown = active;
+      for (int v = 0; v < num_points; ++v)
+        if (active[v])
+          for (int w : neighbours[v]) grown[w] = 1;
+      active = std::move(grown);
+    }
+    int moves = 0;
+    for (int v = 0; v < num_points; ++v) {
+      if (!active[v] || pinned[v]) continue;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      double spacing = 0;
+      for (int w : neighbours[v]) {
+        mean += mesh.points[w];
+        spacing += (mesh.points[w] - mesh.points[v]).norm();
+      }
+      mean /= static_cast<double>(neighbours[v].size());
+      spacing /= static_cast<double>(neighbours[v].size());
+      const Eigen::Vector3d old_point = mesh.points[v], old_normal = mesh.point_normals[v];
+      // Penalty of the quads around v: sum over their corners of
+      // max(0, target - J)^2, J the corner's scaled Jacobian.
+      auto penalty_at = [&](const Eigen::Vector3d& p, int* inverted) {
+        std::tie(mesh.points[v], mesh.point_normals[v]) = surface.project(p);
+        double sum = 0;
+        *inverted = 0;
+        for (int q : quads_at[v]) {
+          const auto corners = corner_scaled_jacobians(mesh, q);
+          for (double j : corners) sum += std::pow(std::max(0.0, options.target_quality - j), 2);
+          *inverted += *std::min_element(corners.begin(), corners.end()) <= 0;
+        }
+        return sum;
+      };
+      int inverted_before = 0;
+      const double penalty_before = penalty_at(old_point, &inverted_before);
+      // Candidates: towards the neighbours' mean, and down the penalty's
+      // gradient in the tangent plane (central differences).
+      Eigen::Vector3d t1 = old_normal.unitOrthogonal(), t2 = old_normal.cross(t1);
+      const double h = 0.01 * spacing;
+      int ignored;
+      const Eigen::Vector3d gradient =
+          (penalty_at(old_point + h * t1, &ignored) - penalty_at(old_point - h * t1, &ignored)) / (2 * h) * t1 +
+          (penalty_at(old_point + h * t2, &ignored) - penalty_at(old_point - h * t2, &ignored)) / (2 * h) * t2;
+      Eigen::Vector3d to_mean = mean - old_point;
+      to_mean -= old_normal * old_normal.dot(to_mean);
+      std::vector<Eigen::Vector3d> candidates;
+      for (double step : {1.0, 0.5, 0.25}) candidates.push_back(old_point + step * to_mean);
+      if (gradient.norm() > 0)
+        for (double step : {0.5, 0.25, 0.1, 0.05}) candidates.push_back(old_point - step * spacing * gradient.normalized());
+      double best_penalty = penalty_before - 1e-12;
+      Eigen::Vector3d best = old_point;
+      for (const auto& c : candidates) {
+        int inverted_after = 0;
+        const double pen = penalty_at(c, &inverted_after);
+        if (pen < best_penalty && inverted_after <= inverted_before) {
+          best_penalty = pen;
+          best = c;
+        }
+      }
+      if (best == old_point) {
+        mesh.points[v] = old_point;
+        mesh.point_normals[v] = old_normal;
+        continue;
+      }
+      penalty_at(best, &ignored);
+      for (int q : quads_at[v]) quality[q] = scaled_jacobian(mesh, q);
+      ++moves;
+    }
+    result.moves += moves;
+    if (moves == 0) break;
+  }
+  result.inverted_after = count_inverted();
+  result.min_scaled_jacobian_after = quality.empty() ? 0 : *std::min_element(quality.begin(), quality.end());
+  return result;
+}
+
+}  // namespace quad

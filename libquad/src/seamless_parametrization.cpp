@@ -1,0 +1,262 @@
+#include "quad/seamless_parametrization.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+namespace quad {
+
+namespace {
+
+std::uint64_t directed_edge_key(int a, int b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+
+Eigen::Vector2d rectangle_corner(const RectanglePatch& p, int k) {
+  switch (k % 4) {
+    case 0: return {0, 0};
+    case 1: return {double(p.width), 0};
+    case 2: return {double(p.width), double(p.height)};
+    default: return {0, double(p.height)};
+  }
+}
+
+constexpr double kInsideTolerance = 1e-9;
+
+}  // namespace
+
+Eigen::Vector2d SeamlessParametrization::Motion::apply(const Eigen::Vector2d& p) const {
+  return quarter_turn(turns) * p + offset;
+}
+
+SeamlessParametrization::Motion SeamlessParametrization::Motion::after(const Motion& first) const {
+  return {(first.turns + turns) % 4, quarter_turn(turns) * first.offset + offset};
+}
+
+SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, std::vector<RectanglePatch> patches,
+                                                 const SeamlessSettings& settings)
+    : patch_mesh_(&patch_mesh), patches_(std::move(patches)) {
+  const embed::RefinableMesh& mesh = patch_mesh.mesh;
+  const int num_patches = static_cast<int>(patches_.size());
+
+  // Start maps: every patch onto its rectangle, each side by arc length.
+  std::vector<embed::DiskMap> maps;
+  std::vector<std::vector<int>> loop_side(num_patches);  // side of each loop position (-1: a corner)
+  std::unordered_map<std::uint64_t, std::pair<int, int>> side_of_edge;  // directed loop edge -> (patch, side)
+  for (int p = 0; p < num_patches; ++p) {
+    const RectanglePatch& rect = patches_[p];
+    const auto& loop = patch_mesh.boundary[rect.layout_face];
+    const int n = static_cast<int>(loop.size());
+    std::vector<Eigen::Vector2d> loop_uv(n);
+    loop_side[p].assign(n, -1);
+    for (int k = 0; k < 4; ++k) {
+      const int begin = rect.loop_corner[k];
+      const int length = (rect.loop_corner[(k + 1) % 4] - begin + n) % n;
+      std::vector<double> arc{0};
+      for (int i = 0; i < length; ++i) {
+        const int a = loop[(begin + i) % n], b = loop[(begin + i + 1) % n];
+        arc.push_back(arc.back() + (mesh.position(b) - mesh.position(a)).norm());
+        side_of_edge[directed_edge_key(a, b)] = {p, k};
+      }
+      const Eigen::Vector2d c0 = rectangle_corner(rect, k), c1 = rectangle_corner(rect, k + 1);
+      for (int i = 0; i < length; ++i) {
+        loop_uv[(begin + i) % n] = c0 + (arc[i] / arc.back()) * (c1 - c0);
+        if (i > 0) loop_side[p][(begin + i) % n] = k;
+      }
+    }
+    maps.push_back(embed::map_disk(mesh, patch_mesh.faces[rect.layout_face], loop, loop_uv));
+    if (maps.back().folded > 0)
+      throw std::runtime_error("patch of layout face " + std::to_string(rect.layout_face) +
+                               ": the map onto its rectangle folds " + std::to_string(maps.back().folded) +
+                               " triangles even with uniform weights");
+  }
+
+  // Transitions: side k of patch p is glued to the side of the patch across
+  // its first edge; the motion takes p's side onto that side, reversed.
+  std::vector<std::array<int, 4>> partner_patch(num_patches), partner_side(num_patches);
+  std::vector<std::array<Motion, 4>> transition(num_patches);
+  for (int p = 0; p < num_patches; ++p) {
+    const auto& loop = patch_mesh.boundary[patches_[p].layout_face];
+    const int n = static_cast<int>(loop.size());
+    for (int k = 0; k < 4; ++k) {
+      const int begin = patches_[p].loop_corner[k];
+      const auto it = side_of_edge.find(directed_edge_key(loop[(begin + 1) % n], loop[begin]));
+      partner_patch[p][k] = partner_side[p][k] = -1;
+      if (it == side_of_edge.end()) continue;  // the boundary of a disk layout
+      const auto [q, j] = it->second;
+      partner_patch[p][k] = q;
+      partner_side[p][k] = j;
+      const Eigen::Vector2d p0 = rectangle_corner(patches_[p], k), p1 = rectangle_corner(patches_[p], k + 1);
+      const Eigen::Vector2d q0 = rectangle_corner(patches_[q], j + 1), q1 = rectangle_corner(patches_[q], j);
+      if ((p1 - p0).squaredNorm() != (q1 - q0).squaredNorm())
+        throw std::runtime_error("layout faces " + std::to_string(patches_[p].layout_face) + " and " +
+                                 std::to_string(patches_[q].layout_face) + " give their common side " +
+                                 std::to_string((p1 - p0).norm()) + " and " + std::to_string((q1 - q0).norm()) +
+                                 " quads");
+      Motion m;
+      for (m.turns = 0; m.turns < 4; ++m.turns)
+        if ((quarter_turn(m.turns) * (p1 - p0) - (q1 - q0)).squaredNorm() < 1e-18) break;
+      m.offset = q0 - quarter_turn(m.turns) * p0;
+      transition[p][k] = m;
+    }
+  }
+
+  // Variables: one per interior vertex, one per vertex inside a glued side
+  // (owned by the first patch that meets it; the other sees it through the
+  // transition), none for corners and the sides of a disk layout's boundary.
+  struct Owner {
+    int variable = -1, patch = -1, side = -1;
+  };
+  std::unordered_map<int, Owner> side_vertex_owner;
+  std::vector<std::vector<CornerSource>> sources(num_patches);
+  for (int p = 0; p < num_patches; ++p) {
+    const embed::DiskMap& map = maps[p];
+    sources[p].resize(map.vertices.size());
+    for (size_t lv = 0; lv < map.vertices.size(); ++lv) {
+      CornerSource& source = sources[p][lv];
+      const int side = lv < static_cast<size_t>(map.num_boundary) ? loop_side[p][lv] : -2;
+      const bool pinned = side == -1 || (side >= 0 && partner_patch[p][side] < 0);
+      if (pinned) {
+        source.offset = map.uv[lv];
+        continue;
+      }
+      if (side >= 0) {
+        const auto it = side_vertex_owner.find(map.vertices[lv]);
+        if (it != side_vertex_owner.end()) {
+          const Motion& m = transition[it->second.patch][it->second.side];
+          source = {it->second.variable, m.turns, m.offset};
+          continue;
+        }
+      }
+      source.variable = problem_.num_variables++;
+      x_.push_back(map.uv[lv]);
+      if (side >= 0) side_vertex_owner[map.vertices[lv]] = {source.variable, p, side};
+    }
+  }
+
+  // Triangles, and how a walk crosses from one to the next.
+  std::vector<int> face_triangle(mesh.num_faces(), -1);
+  first_triangle_.assign(num_patches, -1);
+  const double scale = 1 / settings.unit_length;
+  for (int p = 0; p < num_patches; ++p) {
+    const embed::DiskMap& map = maps[p];
+    first_triangle_[p] = static_cast<int>(problem_.rest.size());
+    for (size_t t = 0; t < map.triangles.size(); ++t) {
+      std::array<Eigen::Vector3d, 3> rest;
+      std::array<CornerSource, 3> corners;
+      for (int k = 0; k < 3; ++k) {
+        rest[k] = scale * mesh.position(map.vertices[map.triangles[t][k]]);
+        corners[k] = sources[p][map.triangles[t][k]];
+      }
+      face_triangle[map.triangle_faces[t]] = static_cast<int>(problem_.rest.size());
+      problem_.rest.push_back(rest);
+      problem_.corners.push_back(corners);
+      triangle_patch_.push_back(p);
+      triangle_face_.push_back(map.triangle_faces[t]);
+    }
+  }
+  neighbours_.resize(problem_.rest.size());
+  crossing_.resize(problem_.rest.size());
+  for (size_t t = 0; t < problem_.rest.size(); ++t) {
+    const auto fv = mesh.face_vertices(triangle_face_[t]);
+    for (int k = 0; k < 3; ++k) {
+      const int a = fv[(k + 1) % 3], b = fv[(k + 2) % 3];
+      const int across = mesh.face(embed::RefinableMesh::twin(mesh.find_halfedge(a, b)));
+      neighbours_[t][k] = across == embed::RefinableMesh::kInvalid ? -1 : face_triangle[across];
+      if (neighbours_[t][k] >= 0 && triangle_patch_[neighbours_[t][k]] != triangle_patch_[t]) {
+        const auto [p, side] = side_of_edge.at(directed_edge_key(a, b));
+        crossing_[t][k] = transition[p][side];
+      }
+    }
+  }
+
+  DistortionResult solved = minimize_distortion(problem_, x_, settings.solver);
+  x_ = std::move(solved.x);
+  energy_ = std::move(solved.energy);
+}
+
+std::array<Eigen::Vector2d, 3> SeamlessParametrization::triangle_uv(int triangle) const {
+  const auto& c = problem_.corners[triangle];
+  return {corner_position(c[0], x_), corner_position(c[1], x_), corner_position(c[2], x_)};
+}
+
+Eigen::Vector3d SeamlessParametrization::barycentric(int triangle, const Eigen::Vector2d& uv) const {
+  const auto c = triangle_uv(triangle);
+  const Eigen::Vector2d ab = c[1] - c[0], ac = c[2] - c[0], ap = uv - c[0];
+  const double det = ab.x() * ac.y() - ab.y() * ac.x();
+  const double beta = (ap.x() * ac.y() - ap.y() * ac.x()) / det;
+  const double gamma = (ab.x() * ap.y() - ab.y() * ap.x()) / det;
+  return {1 - beta - gamma, beta, gamma};
+}
+
+SurfacePoint SeamlessParametrization::surface_point(int triangle, const Eigen::Vector3d& barycentric) const {
+  Eigen::Vector3d bary = barycentric.cwiseMax(0.0);  // round-off just outside an edge
+  bary /= bary.sum();
+  const embed::RefinableMesh& mesh = patch_mesh_->mesh;
+  SurfacePoint p;
+  p.face = triangle_face_[triangle];
+  p.barycentric = bary;
+  const auto fv = mesh.face_vertices(p.face);
+  for (int k = 0; k < 3; ++k) p.position += bary[k] * mesh.position(fv[k]);
+  p.normal = mesh.face_area_normal(p.face).normalized();
+  return p;
+}
+
+std::optional<SurfacePoint> SeamlessParametrization::lift(int patch, const Eigen::Vector2d& uv, int* hint) const {
+  // Visibility walk across the charts: on crossing into another patch the
+  // query point is carried along by the transition.
+  const int num_triangles = static_cast<int>(problem_.rest.size());
+  int t = hint && *hint >= 0 && *hint < num_triangles && triangle_patch_[*hint] == patch ? *hint : first_triangle_[patch];
+  Motion into_current;
+  for (int step = 0; step < 4 * num_triangles + 16; ++step) {
+    const Eigen::Vector3d bary = barycentric(t, into_current.apply(uv));
+    int k;
+    if (bary.minCoeff(&k) >= -kInsideTolerance) {
+      if (hint && triangle_patch_[t] == patch) *hint = t;
+      return surface_point(t, bary);
+    }
+    const int next = neighbours_[t][k];
+    if (next < 0) break;
+    into_current = crossing_[t][k].after(into_current);
+    t = next;
+  }
+  // The walk cycled on round-off or left the layout: scan this chart and
+  // those up to two patches away, each seen through the first chain of
+  // transitions that reaches it.
+  std::unordered_map<int, Motion> motion_into_patch{{patch, Motion{}}};
+  std::vector<int> frontier{patch};
+  for (int hop = 0; hop < 2; ++hop) {
+    std::vector<int> reached;
+    for (int s = 0; s < num_triangles; ++s) {
+      const auto from = std::find(frontier.begin(), frontier.end(), triangle_patch_[s]);
+      if (from == frontier.end()) continue;
+      for (int k = 0; k < 3; ++k) {
+        const int n = neighbours_[s][k];
+        if (n < 0 || motion_into_patch.count(triangle_patch_[n])) continue;
+        motion_into_patch[triangle_patch_[n]] = crossing_[s][k].after(motion_into_patch.at(triangle_patch_[s]));
+        reached.push_back(triangle_patch_[n]);
+      }
+    }
+    frontier = std::move(reached);
+  }
+  int best = -1;
+  double best_min = -std::numeric_limits<double>::infinity();
+  Eigen::Vector3d best_bary;
+  for (int s = 0; s < num_triangles; ++s) {
+    const auto it = motion_into_patch.find(triangle_patch_[s]);
+    if (it == motion_into_patch.end()) continue;
+    const Eigen::Vector3d bary = barycentric(s, it->second.apply(uv));
+    if (bary.minCoeff() > best_min) {
+      best_min = bary.minCoeff();
+      best = s;
+      best_bary = bary;
+    }
+  }
+  if (best < 0 || best_min < -kInsideTolerance) return std::nullopt;
+  return surface_point(best, best_bary);
+}
+
+}  // namespace quad
