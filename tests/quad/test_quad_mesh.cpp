@@ -9,6 +9,7 @@
 #include "invariants.hpp"
 #include "quad/patch_parametrization.hpp"
 #include "quad/quad_mesh.hpp"
+#include "quad/seamless_parametrization.hpp"
 #include "test_util.hpp"
 
 #include <CGAL/Simple_cartesian.h>
@@ -143,6 +144,40 @@ double max_distance_to_target(const quad::QuadMesh& m, const RefinableMesh& targ
     worst = std::max(worst, std::sqrt(best));
   }
   return worst;
+}
+
+/// Quads with a corner turning against the target: the corner's edges'
+/// cross product against the normal of the target triangle nearest to the
+/// corner (brute force, nothing shared with the library's quality code).
+int count_inverted_against_target(const quad::QuadMesh& m, const RefinableMesh& target) {
+  std::vector<K::Triangle_3> triangles;
+  std::vector<Eigen::Vector3d> normals;
+  for (int f = 0; f < target.num_faces(); ++f) {
+    const auto v = target.face_vertices(f);
+    const Eigen::Vector3d a = target.position(v[0]), b = target.position(v[1]), c = target.position(v[2]);
+    triangles.emplace_back(K::Point_3(a.x(), a.y(), a.z()), K::Point_3(b.x(), b.y(), b.z()), K::Point_3(c.x(), c.y(), c.z()));
+    normals.push_back((b - a).cross(c - a).normalized());
+  }
+  int inverted = 0;
+  for (const auto& q : m.quads) {
+    bool bad = false;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d& x = m.points[q[k]];
+      size_t nearest = 0;
+      double best = std::numeric_limits<double>::infinity();
+      for (size_t t = 0; t < triangles.size(); ++t) {
+        const double d = CGAL::squared_distance(K::Point_3(x.x(), x.y(), x.z()), triangles[t]);
+        if (d < best) {
+          best = d;
+          nearest = t;
+        }
+      }
+      const Eigen::Vector3d e_next = m.points[q[(k + 1) % 4]] - x, e_prev = m.points[q[(k + 3) % 4]] - x;
+      if (!(e_next.cross(e_prev).dot(normals[nearest]) > 0)) bad = true;
+    }
+    inverted += bad;
+  }
+  return inverted;
 }
 
 struct Embedded {
@@ -296,6 +331,96 @@ TEST_CASE("make_quad_mesh: disk layout on a disk mesh is the grid itself", "[qua
   const auto quality = quad::measure_quality(r.mesh, 4, e.network.mesh, e.network.face_patch);
   REQUIRE(quality.min_scaled_jacobian == Approx(1).margin(1e-9));
   REQUIRE(quality.max_angle_deviation_deg == Approx(0).margin(1e-6));
+}
+
+TEST_CASE("make_quad_mesh: no inverted quads with cube layouts on a sphere, an ellipsoid and a bumpy shape", "[quad]") {
+  const PolygonSoup sphere = shapes::icosphere(10);
+  PolygonSoup ellipsoid = sphere, bumpy = sphere;
+  for (auto& p : ellipsoid.points) p = p.cwiseProduct(Eigen::Vector3d(1.7, 1.0, 0.7));
+  for (auto& p : bumpy.points) p *= 1 + 0.08 * std::sin(5 * p.x()) * std::sin(4 * p.y() + 0.5) * std::cos(3 * p.z());
+  for (const auto& [name, target] : {std::pair{"sphere", sphere}, {"ellipsoid", ellipsoid}, {"bumpy", bumpy}}) {
+    INFO(name);
+    const Embedded e = embed_greedy_on(target, shapes::cube_layout());
+    quad::QuadMeshOptions options;
+    options.faces = 600;
+    const auto r = quad::make_quad_mesh(e.network, options);
+    REQUIRE(!r.layout.split);
+    check_structure(r, e.layout, false);
+    REQUIRE(count_inverted_against_target(r.mesh, e.embedding->mesh()) == 0);
+    const auto quality = quad::measure_quality(r.mesh, 6, e.network.mesh, e.network.face_patch);
+    REQUIRE(quality.flipped_quads == 0);
+    REQUIRE(quality.degenerate_quads == 0);
+    REQUIRE(quality.mean_scaled_jacobian > 0.9);
+    // The parametrization's energy only goes down from the Tutte start.
+    REQUIRE(r.parametrization_energy[1] <= r.parametrization_energy[0]);
+  }
+}
+
+TEST_CASE("SeamlessParametrization: injective, corners pinned, charts glued across every layout edge", "[quad]") {
+  PolygonSoup blob = shapes::icosphere(8);
+  for (auto& p : blob.points) p = p.cwiseProduct(Eigen::Vector3d(1.5, 1.0, 0.8));
+  const Embedded e = embed_greedy_on(blob, shapes::cube_layout());
+  const quad::PatchMesh pm = quad::make_patch_mesh(e.network);
+  const auto& layout = e.layout;
+  constexpr int kSize = 5;  // every side 5 quads: consistent on a cube
+  std::vector<quad::RectanglePatch> rectangles;
+  for (auto f : layout.faces()) {
+    quad::RectanglePatch r;
+    r.layout_face = f.idx();
+    for (int k = 0; k < 4; ++k) r.loop_corner[k] = pm.corner_index[f.idx()][k];
+    r.width = r.height = kSize;
+    rectangles.push_back(r);
+  }
+  quad::SeamlessSettings settings;
+  settings.unit_length = 0.4;
+  const quad::SeamlessParametrization param(pm, rectangles, settings);
+
+  REQUIRE(quad::count_inverted(param.problem(), param.variables()) == 0);
+  const auto& energy = param.energy();
+  REQUIRE(energy.size() >= 2);
+  for (size_t i = 1; i < energy.size(); ++i) REQUIRE(energy[i] <= energy[i - 1]);
+
+  // A landmark is at its rectangle's corner in every chart it appears in.
+  const Eigen::Vector2d corner_uv[4] = {{0, 0}, {kSize, 0}, {kSize, kSize}, {0, kSize}};
+  int landmark_corners = 0;
+  for (size_t t = 0; t < param.triangle_faces().size(); ++t) {
+    const int f = param.triangle_patch()[t];
+    const auto fv = pm.mesh.face_vertices(param.triangle_faces()[t]);
+    const auto uv = param.triangle_uv(static_cast<int>(t));
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < 4; ++k)
+        if (fv[c] == pm.boundary[f][pm.corner_index[f][k]]) {
+          REQUIRE(uv[c] == corner_uv[k]);
+          ++landmark_corners;
+        }
+  }
+  REQUIRE(landmark_corners > 0);
+
+  // A point of a shared side, lifted from either patch's chart, is one
+  // surface point: the transitions glue the charts.
+  double worst = 0;
+  for (auto f : layout.faces()) {
+    int k = 0;
+    for (auto h : layout.fh_range(f)) {
+      const auto opposite = layout.opposite_halfedge_handle(h);
+      const auto g = layout.face_handle(opposite);
+      int j = 0;
+      for (auto o : layout.fh_range(g)) {
+        if (o == opposite) break;
+        ++j;
+      }
+      for (double s : {0.1, 0.37, 0.5, 0.81}) {
+        const Eigen::Vector2d in_f = corner_uv[k] + s * (corner_uv[(k + 1) % 4] - corner_uv[k]);
+        const Eigen::Vector2d in_g = corner_uv[(j + 1) % 4] + s * (corner_uv[j] - corner_uv[(j + 1) % 4]);
+        const auto a = param.lift(f.idx(), in_f), b = param.lift(g.idx(), in_g);
+        REQUIRE(a);
+        REQUIRE(b);
+        worst = std::max(worst, (a->position - b->position).norm());
+      }
+      ++k;
+    }
+  }
+  REQUIRE(worst < 1e-9);
 }
 
 TEST_CASE("PatchParametrization: every patch is mapped injectively onto its polygon", "[quad]") {

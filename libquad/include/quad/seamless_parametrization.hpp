@@ -59,6 +59,9 @@ public:
   const std::vector<double>& energy() const { return energy_; }
   /// Patch (index into the patches given) of each problem triangle.
   const std::vector<int>& triangle_patch() const { return triangle_patch_; }
+  /// Mesh face (of the patch mesh) of each problem triangle; its corners
+  /// are that face's vertices in order.
+  const std::vector<int>& triangle_faces() const { return triangle_face_; }
   /// Per problem triangle, its patch's uv of its corners.
   std::array<Eigen::Vector2d, 3> triangle_uv(int triangle) const;
 

@@ -1,0 +1,142 @@
+// The distortion solver: injective at every step, never uphill, and at the
+// isometry where one exists (energy 4 by definition of the energy).
+#include "embed/disk_map.hpp"
+#include "embed/shapes.hpp"
+#include "quad/distortion_solver.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <functional>
+
+using namespace quad;
+
+namespace {
+
+/// A flat 8 x 8 grid disk whose boundary is pinned at `boundary` of where it
+/// is, the interior free and started from the Tutte map onto that boundary.
+/// With the identity, the only minimum is the identity, energy 4.
+struct FlatGrid {
+  DistortionProblem problem;
+  std::vector<Eigen::Vector2d> start;
+  std::vector<Eigen::Vector2d> truth;
+};
+
+FlatGrid flat_grid(const std::function<Eigen::Vector2d(const Eigen::Vector2d&)>& boundary) {
+  const embed::PolygonSoup grid = embed::shapes::grid_disk(8, 8);
+  const embed::RefinableMesh mesh(grid);
+  FlatGrid g;
+  std::vector<int> variable(mesh.num_vertices(), -1);
+  std::vector<int> faces(mesh.num_faces());
+  for (int f = 0; f < mesh.num_faces(); ++f) faces[f] = f;
+  // Boundary loop, counter-clockwise, for the Tutte start.
+  std::vector<int> loop;
+  int h0 = -1;
+  for (int h = 0; h < mesh.num_halfedges(); ++h)
+    if (mesh.is_boundary_halfedge(h)) h0 = embed::RefinableMesh::twin(h);
+  for (int h = embed::RefinableMesh::twin(h0);;) {
+    loop.push_back(mesh.from_vertex(h));
+    h = mesh.next(h);
+    if (h == embed::RefinableMesh::twin(h0)) break;
+  }
+  std::reverse(loop.begin(), loop.end());
+  std::vector<Eigen::Vector2d> loop_uv;
+  for (int v : loop) loop_uv.push_back(boundary(mesh.position(v).head<2>()));
+  const embed::DiskMap start = embed::map_disk(mesh, faces, loop, loop_uv);
+  REQUIRE(start.folded == 0);
+  for (size_t i = start.num_boundary; i < start.vertices.size(); ++i) {
+    variable[start.vertices[i]] = g.problem.num_variables++;
+    g.start.push_back(start.uv[i]);
+    g.truth.push_back(mesh.position(start.vertices[i]).head<2>());
+  }
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const auto v = mesh.face_vertices(f);
+    std::array<Eigen::Vector3d, 3> rest;
+    std::array<CornerSource, 3> corners;
+    for (int k = 0; k < 3; ++k) {
+      rest[k] = mesh.position(v[k]);
+      corners[k].variable = variable[v[k]];
+      if (variable[v[k]] < 0) corners[k].offset = boundary(mesh.position(v[k]).head<2>());
+    }
+    g.problem.rest.push_back(rest);
+    g.problem.corners.push_back(corners);
+  }
+  return g;
+}
+
+}  // namespace
+
+TEST_CASE("minimize_distortion: a flat grid returns to the identity", "[quad][solver]") {
+  const FlatGrid g = flat_grid([](const Eigen::Vector2d& p) { return p; });
+  for (const auto& [c, p] : {std::pair{0.0, 0.0}, {0.9, 0.5}, {1.0, 0.0}}) {
+    INFO("conformal " << c << " plane area " << p);
+    DistortionSettings settings;
+    settings.conformal_weight = c;
+    settings.plane_area_weight = p;
+    // Start away from the optimum: every interior vertex pushed by a smooth swirl.
+    std::vector<Eigen::Vector2d> start = g.start;
+    for (auto& x : start) x += 0.3 * Eigen::Vector2d(std::sin(x.y()), std::cos(x.x()) - 1) * std::sin(x.x() / 8 * M_PI);
+    REQUIRE(count_inverted(g.problem, start) == 0);
+    const DistortionResult r = minimize_distortion(g.problem, start, settings);
+    REQUIRE(r.converged);
+    REQUIRE(r.energy.back() == Approx(4).epsilon(1e-7));
+    for (size_t i = 0; i < r.x.size(); ++i) REQUIRE((r.x[i] - g.truth[i]).norm() < 1e-4);
+  }
+}
+
+TEST_CASE("minimize_distortion: every step is injective and lowers the energy", "[quad][solver]") {
+  // The boundary bent into a trapezoid, squeezed on one side: no isometry,
+  // and the Tutte start (affine on each row, not overall) is not optimal.
+  const FlatGrid g = flat_grid([](const Eigen::Vector2d& p) { return Eigen::Vector2d(p.x(), p.y() * (0.4 + 0.1 * p.x())); });
+  DistortionSettings settings;
+  settings.conformal_weight = 0.9;
+  settings.plane_area_weight = 0.5;
+  int steps = 0;
+  double previous = distortion_energy(g.problem, g.start, settings);
+  settings.progress = [&](int, double energy, const std::vector<Eigen::Vector2d>& x) {
+    ++steps;
+    REQUIRE(count_inverted(g.problem, x) == 0);
+    REQUIRE(energy <= previous);
+    REQUIRE(energy == Approx(distortion_energy(g.problem, x, settings)));
+    previous = energy;
+  };
+  const DistortionResult r = minimize_distortion(g.problem, g.start, settings);
+  REQUIRE(steps > 0);
+  REQUIRE(r.energy.back() < r.energy.front());
+  REQUIRE(r.energy.back() > 4);
+}
+
+TEST_CASE("minimize_distortion: copies related by a quarter turn", "[quad][solver]") {
+  // Two unit right triangles sharing the edge (1,0)-(0,1). The second sees
+  // its corners through a quarter turn plus a shift, as a seamless chart
+  // across a layout edge would; the isometry exists, so the energy ends at 4.
+  DistortionProblem p;
+  p.rest = {{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0)},
+            {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(1, 1, 0), Eigen::Vector3d(0, 1, 0)}};
+  const Eigen::Vector2d shift(5, 2);
+  CornerSource pinned;  // (0, 0)
+  CornerSource a{0, 0, {0, 0}}, b{1, 0, {0, 0}};
+  CornerSource a_turned{0, 1, shift}, b_turned{1, 1, shift}, c_turned{2, 1, shift};
+  p.corners = {{pinned, a, b}, {a_turned, c_turned, b_turned}};
+  p.num_variables = 3;
+  const std::vector<Eigen::Vector2d> start = {{1.3, 0.1}, {0.2, 0.8}, {1.1, 0.9}};
+  REQUIRE(count_inverted(p, start) == 0);
+  const DistortionResult r = minimize_distortion(p, start);
+  REQUIRE(r.energy.back() == Approx(4).epsilon(1e-9));
+  // Corner c of the second triangle sits at (1, 1) relative to the first: |a - b| = sqrt 2, |c - a| = 1.
+  REQUIRE((r.x[0] - r.x[1]).norm() == Approx(std::sqrt(2.0)).epsilon(1e-6));
+  REQUIRE((r.x[2] - r.x[0]).norm() == Approx(1).epsilon(1e-6));
+  REQUIRE(r.x[0].norm() == Approx(1).epsilon(1e-6));
+}
+
+TEST_CASE("minimize_distortion: refuses an inverted start", "[quad][solver]") {
+  DistortionProblem p;
+  p.rest = {{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0)}};
+  CornerSource o, b{0, 0, {0, 0}}, c;
+  c.offset = {0, 1};
+  p.corners = {{o, b, c}};
+  p.num_variables = 1;
+  REQUIRE(count_inverted(p, {{-1, 0}}) == 1);
+  REQUIRE_THROWS_AS(minimize_distortion(p, {{-1, 0}}), std::invalid_argument);
+  REQUIRE(std::isinf(distortion_energy(p, {{-1, 0}})));
+}
