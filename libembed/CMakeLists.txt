@@ -14,6 +14,7 @@ add_library(embed
   src/path_search.cpp
   src/conflicts.cpp
   src/greedy.cpp
+  src/search_state.cpp
   src/branch_and_bound.cpp
   src/patches.cpp
   src/embedding_file.cpp
