@@ -20,8 +20,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 # CGAL ships its own FindOpenMesh; we want OpenMesh's own config.
 find_package(OpenMesh REQUIRED CONFIG)
-# RenderingCore/OpenGL2/UI: the offscreen renderer of embed_io (render_png);
-# OpenGL2 and UI provide the X render window through VTK's autoinit factories.
+# RenderingCore/OpenGL2/UI: the offscreen renderer of apps/io (render_png).
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage RenderingFreeType
                                      RenderingCore RenderingOpenGL2 RenderingUI)
 # display_available() asks Xlib directly whether a display can be opened.
@@ -34,6 +33,8 @@ find_package(Threads REQUIRED)
 
 add_compile_definitions(LE_VERSION="${PROJECT_VERSION}")
 
+# Lower layers first; each may use only those above it in this list
+# (docs/DESIGN.md has the map).
 add_subdirectory(libembed)
 add_subdirectory(libquad)
 add_subdirectory(libmap)

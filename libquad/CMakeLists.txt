@@ -1,4 +1,8 @@
+# Maps of the embedded patches and what is built on them: the Tutte map of a
+# disk, path smoothing, patch parametrizations, quad meshes and their quality.
 add_library(quad
+  src/tutte_map.cpp
+  src/smoothing.cpp
   src/patch_parametrization.cpp
   src/quad_mesh.cpp
   src/quality.cpp

@@ -81,7 +81,7 @@ PatchParametrization::PatchParametrization(const PatchMesh& patch_mesh, int layo
     const Eigen::Vector2d &c0 = corners_[k], &c1 = corners_[(k + 1) % n];
     for (int i = begin; i < end; ++i) loop_uv[i] = c0 + (arc[i - begin] / arc.back()) * (c1 - c0);
   }
-  map_ = embed::map_disk(mesh, patch_mesh.faces[layout_face], loop, loop_uv);
+  map_ = map_disk(mesh, patch_mesh.faces[layout_face], loop, loop_uv);
   if (map_.folded > 0)
     throw std::runtime_error("patch of layout face " + std::to_string(layout_face) + ": the map onto its polygon folds " +
                              std::to_string(map_.folded) + " triangles even with uniform weights");

@@ -230,7 +230,7 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
       fs.curve.push_back(std::move(curve));
     }
     maps.emplace_back(patch_mesh, l_f.idx(), corners);
-    if (maps.back().map().weights == embed::DiskMapWeights::Uniform) {
+    if (maps.back().map().weights == DiskMapWeights::Uniform) {
       ++result.uniform_weight_patches;
       result.notices.push_back("patch of layout face " + std::to_string(l_f.idx()) +
                                ": mean-value map folded; used uniform weights");

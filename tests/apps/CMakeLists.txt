@@ -1,5 +1,5 @@
 add_executable(test_apps test_embed_cli.cpp ../embed/invariants.cpp)
-target_link_libraries(test_apps PRIVATE test_main embed::embed embed::io nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
+target_link_libraries(test_apps PRIVATE test_main embed::embed nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
 target_include_directories(test_apps PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../embed)
 target_compile_definitions(test_apps PRIVATE
   LE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -34,7 +34,7 @@ if(XVFB_RUN)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_outputs.sh ${XVFB_RUN} $<TARGET_FILE:quadmesh>
                    $<TARGET_FILE:crossparam> ${PROJECT_SOURCE_DIR})
   if(LE_SANITIZE)
-    # Mesa's driver leaks on unload; see tests/CMakeLists.txt.
+    # Mesa's driver leaks on unload; see tests/io/CMakeLists.txt.
     set_tests_properties("quadmesh and crossparam: render their PNGs under xvfb" PROPERTIES
                          ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   endif()

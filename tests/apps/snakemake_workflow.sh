@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs apps/workflow/Snakefile on a small collection (three deformed copies
+# Runs apps/collection/Snakefile on a small collection (three deformed copies
 # of the bundled fish with its layout) and checks that every model got a
 # status, the summary lists all three as embedded, and that embed-collection
 # itself then finds nothing left to do (one output layout for both).
@@ -13,7 +13,7 @@ fish="$src/examples/fish"
 cd "$work"
 # 10 s per model: under the sanitizers, with two jobs and other tests
 # running, 3 s left the greedy start of two fish without an incumbent.
-"$snakemake" -s "$src/apps/workflow/Snakefile" --cores 2 --quiet --config layout="$fish/fish_layout.obj" \
+"$snakemake" -s "$src/apps/collection/Snakefile" --cores 2 --quiet --config layout="$fish/fish_layout.obj" \
   models="$work/c/models" landmarks="$work/c/landmarks" out="$work/run" bin="$bin" time_limit=10
 for k in 0 1 2; do
   test -f "$work/run/status/fish_$k.json" || { echo "no status for fish_$k"; exit 1; }

@@ -1,5 +1,5 @@
 add_executable(test_map test_surface_map.cpp)
-target_link_libraries(test_map PRIVATE test_main embed::embed map::map)
+target_link_libraries(test_map PRIVATE test_main embed::embed quad::quad map::map)
 target_include_directories(test_map PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../embed)
 target_compile_definitions(test_map PRIVATE LE_SHARED_DATA="${LE_SHARED_DATA}")
 catch_discover_tests(test_map)

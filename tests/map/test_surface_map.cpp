@@ -4,7 +4,7 @@
 #include "embed/greedy.hpp"
 #include "embed/layout.hpp"
 #include "embed/shapes.hpp"
-#include "embed/smoothing.hpp"
+#include "quad/smoothing.hpp"
 #include "map/surface_map.hpp"
 #include "test_util.hpp"
 
@@ -12,6 +12,7 @@
 
 using namespace embed;
 using namespace embed::testing;
+using quad::smooth_paths;
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include "embed/patches.hpp"
 #include "embed/problem.hpp"
 #include "embed/shapes.hpp"
-#include "embed/smoothing.hpp"
+#include "quad/smoothing.hpp"
 #include "invariants.hpp"
 #include "quad/patch_parametrization.hpp"
 #include "quad/quad_mesh.hpp"
@@ -19,6 +19,9 @@
 
 using namespace embed;
 using namespace embed::testing;
+using quad::DiskMap;
+using quad::smooth_paths;
+using quad::SmoothingResult;
 
 namespace {
 

@@ -3,7 +3,7 @@
 // polygons (Tutte / Floater): boundary fixed by arc length along each layout
 // edge, interior by mean-value weights, certified with exact orientation
 // predicates. Used for quad resampling and for inter-surface maps.
-#include "embed/disk_map.hpp"
+#include "quad/tutte_map.hpp"
 #include "embed/path_network.hpp"
 
 #include <Eigen/Core>
@@ -59,7 +59,7 @@ public:
 
   int layout_face() const { return layout_face_; }
   const std::vector<Eigen::Vector2d>& corners() const { return corners_; }
-  const embed::DiskMap& map() const { return map_; }
+  const DiskMap& map() const { return map_; }
 
   /// The surface point whose image is `uv`; nullopt outside the polygon
   /// (beyond a round-off tolerance). Found by walking across the domain
@@ -71,7 +71,7 @@ private:
   const PatchMesh* patch_mesh_;
   int layout_face_;
   std::vector<Eigen::Vector2d> corners_;
-  embed::DiskMap map_;
+  DiskMap map_;
   // Per triangle, the triangle across the edge opposite each corner (-1 on
   // the boundary), for walking. A walk is not disturbed by the long slivers
   // of strongly compressed maps, which ruin grids and bounding-box trees.

@@ -1,0 +1,232 @@
+#pragma once
+// Command-line options shared by the tools that embed a layout (`embed`,
+// `quadmesh`, `jitter-experiment`): inputs, landmarks, orientation, algorithm and
+// branch-and-bound settings, the progress line and the report sections.
+#include "io/atomic_output.hpp"
+#include "embed/problem.hpp"
+#include "embed/run.hpp"
+#include "quad/smoothing.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <memory>
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace apps {
+
+using Json = nlohmann::ordered_json;
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class EmbeddingCli {
+public:
+  /// Registers the options on `app`; without --algo for tools that run
+  /// every algorithm.
+  void add_options(CLI::App& app, bool with_algorithm = true) {
+    app.add_option("files", positional_, "LAYOUT TARGET, or just TARGET with --layout")->expected(1, 2);
+    app.add_option("--layout", layout_, "layout mesh (alternative to the first positional argument)");
+    app.add_option("--landmarks", landmarks_, "landmark file: line i = target vertex of layout vertex i "
+                                              "('id', 'id x y z' or 'lk id'; 0-based)");
+    if (with_algorithm)
+      app.add_option("--algo", algo_, "bnb (branch-and-bound), greedy (shortest first), praun, kraevoy, schreiner")
+          ->check(CLI::IsMember({"bnb", "greedy", "praun", "kraevoy", "schreiner"}))
+          ->default_val("bnb");
+    auto* flip_opt = app.add_flag("--flip-layout", flip_, "reverse the layout's orientation");
+    app.add_flag("--keep-orientation", keep_, "never reverse the layout, even if it faces against the target")
+        ->excludes(flip_opt);
+    app.add_flag("--fit-layout", fit_, "move and scale the layout onto the target before snapping "
+                                       "(layouts modelled in another frame)");
+    app.add_flag("-q,--quiet", quiet_, "print nothing but warnings and errors (no progress)");
+    auto& bnb = settings_.branch_and_bound;
+    auto* group = app.add_option_group("branch-and-bound", with_algorithm ? "settings of --algo bnb" : "settings of the bnb runs");
+    group->add_option("--gap", bnb.gap, "relative optimality gap for termination and pruning")
+        ->check(CLI::Range(0.0, 1.0))
+        ->default_val(0.01);
+    group->add_option("--time-limit", bnb.time_limit_s, "wall-clock limit in seconds (whole search)")
+        ->check(CLI::PositiveNumber);
+    group->add_option("--threads", bnb.threads, "worker threads, 0 = all cores")->check(CLI::Range(0, 256))->default_val(0);
+    group->add_flag("--no-greedy-init", no_greedy_init_, "start without a greedy incumbent");
+    group->add_option("--priority", priority_,
+                      "mixed (the next two in turn), conflicts-lb (|C(s)| x lower bound, the paper's) or lb (best first)")
+        ->check(CLI::IsMember({"mixed", "conflicts-lb", "lb"}))
+        ->default_val("mixed");
+    group->add_flag("--no-hashing", no_hashing_, "do not skip states with an embedding seen before");
+    group->add_flag("--no-delay-nonconflicting", no_delay_, "branch on every unembedded edge");
+    group->add_option("--lb", lower_bound_, "candidates (embedded + candidate lengths) or embedded-only")
+        ->check(CLI::IsMember({"candidates", "embedded-only"}))
+        ->default_val("candidates");
+  }
+
+  /// After parsing. @throw UsageError for a wrong number of inputs.
+  embed::ProblemOptions problem_options() const {
+    embed::ProblemOptions options;
+    if (!layout_.empty()) {
+      if (positional_.size() != 1) throw UsageError("with --layout give exactly one positional argument, the target");
+      options.layout_path = layout_;
+      options.target_path = positional_[0];
+    } else {
+      if (positional_.size() != 2) throw UsageError("expected LAYOUT TARGET (see --help)");
+      options.layout_path = positional_[0];
+      options.target_path = positional_[1];
+    }
+    options.landmarks_path = landmarks_;
+    options.orientation = flip_ ? embed::OrientationPolicy::Flip
+                          : keep_ ? embed::OrientationPolicy::Keep
+                                  : embed::OrientationPolicy::Auto;
+    options.fit_layout_to_target = fit_;
+    return options;
+  }
+
+  /// After parsing; the progress line goes to stderr unless --quiet.
+  embed::EmbedSettings embed_settings() const {
+    embed::EmbedSettings s = settings_;
+    s.algorithm = *embed::parse_algorithm(algo_);
+    auto& bnb = s.branch_and_bound;
+    bnb.greedy_init = !no_greedy_init_;
+    bnb.hashing = !no_hashing_;
+    bnb.delay_nonconflicting = !no_delay_;
+    bnb.priority = *embed::parse_priority(priority_);
+    bnb.lower_bound = lower_bound_ == "embedded-only" ? embed::LowerBoundKind::EmbeddedOnly
+                                                      : embed::LowerBoundKind::EmbeddedPlusCandidates;
+    if (!quiet_) {
+      const bool tty = isatty(STDERR_FILENO);
+      bnb.progress = [tty](const embed::BranchAndBoundProgress& p) { print_progress(p, tty); };
+      bnb.progress_interval_s = tty ? 0.5 : 5.0;
+    }
+    return s;
+  }
+
+  bool quiet() const { return quiet_; }
+  const std::string& algorithm_name() const { return algo_; }
+  const std::string& landmarks_path() const { return landmarks_; }
+  /// "flip", "keep" or "auto".
+  std::string orientation_name() const { return flip_ ? "flip" : keep_ ? "keep" : "auto"; }
+  bool fit_layout() const { return fit_; }
+
+  /// Ends the \r-updated progress line on a terminal.
+  void end_progress() const {
+    if (!quiet_ && algo_ == "bnb" && isatty(STDERR_FILENO)) std::cerr << '\n';
+  }
+
+  static void print_progress(const embed::BranchAndBoundProgress& p, bool tty) {
+    char line[200];
+    std::snprintf(line, sizeof(line), "[%7.1f s] UB %.6g  LB %.6g  gap %5.2f%%  queue %zu  %.0f nodes/s", p.elapsed_s,
+                  p.upper_bound, p.lower_bound, 100 * p.gap, p.queue_size, p.nodes_per_second);
+    if (tty) std::cerr << '\r' << line << "\033[K" << std::flush;
+    else std::cerr << line << '\n';
+  }
+
+private:
+  std::vector<std::string> positional_;
+  std::string layout_, landmarks_, algo_ = "bnb";
+  bool flip_ = false, keep_ = false, fit_ = false, quiet_ = false;
+  embed::EmbedSettings settings_;
+  std::string priority_ = "mixed", lower_bound_ = "candidates";
+  bool no_greedy_init_ = false, no_hashing_ = false, no_delay_ = false;
+};
+
+/// The output directory, staged before any work so that a bad --out fails
+/// at once; null (after an error line) if it cannot be created.
+inline std::unique_ptr<io::AtomicOutputDir> open_output(const std::string& out_dir) {
+  try {
+    if (out_dir.empty()) throw std::runtime_error("empty path");
+    return std::make_unique<io::AtomicOutputDir>(out_dir);
+  } catch (const std::exception& e) {
+    std::cerr << "error: cannot write to --out '" << out_dir << "': " << e.what() << '\n';
+    return nullptr;
+  }
+}
+
+inline Json finite_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
+
+inline Json topology_json(const embed::SurfaceTopology& t) {
+  return {{"vertices", t.num_vertices}, {"edges", t.num_edges}, {"faces", t.num_faces},
+          {"boundary_loops", t.num_boundary_loops}, {"euler_characteristic", t.euler_characteristic()}};
+}
+
+inline Json bnb_settings_json(const embed::BranchAndBoundSettings& s) {
+  return {{"gap", s.gap},
+          {"time_limit_s", finite_or_null(s.time_limit_s)},
+          {"threads", s.threads},
+          {"greedy_init", s.greedy_init},
+          {"priority", embed::to_string(s.priority)},
+          {"lower_bound", s.lower_bound == embed::LowerBoundKind::EmbeddedOnly ? "embedded-only" : "candidates"},
+          {"hashing", s.hashing},
+          {"delay_nonconflicting", s.delay_nonconflicting}};
+}
+
+/// The algorithm's own report section.
+inline Json algorithm_json(const embed::EmbedSettings& settings, const embed::EmbedResult& r) {
+  if (r.greedy) return {{"settled_nodes", r.greedy->settled_nodes}};
+  const auto& b = *r.branch_and_bound;
+  Json greedy = Json::object();
+  for (const auto& [name, cost] : b.greedy_costs) greedy[name] = cost;
+  return {{"settings", bnb_settings_json(settings.branch_and_bound)},
+          {"threads", b.threads},
+          {"best_from", b.best_from},
+          {"timed_out", b.timed_out},
+          {"greedy_costs", greedy},
+          {"greedy_s", b.greedy_seconds},
+          {"states_created", b.states_created},
+          {"duplicates_skipped", b.duplicates_skipped},
+          {"peak_queue", b.peak_queue},
+          {"peak_live_states", b.peak_live_states},
+          {"peak_rss_mib", b.peak_rss_mib}};
+}
+
+/// Branch-and-bound: every change of the global bounds (empty for greedy).
+inline Json bound_events_json(const embed::EmbedResult& r) {
+  Json events = Json::array();
+  if (r.branch_and_bound)
+    for (const auto& e : r.branch_and_bound->events)
+      events.push_back({{"time_s", e.time_s}, {"upper_bound", finite_or_null(e.upper_bound)},
+                        {"lower_bound", finite_or_null(e.lower_bound)}});
+  return events;
+}
+
+/// Top-level report keys of branch-and-bound: cost bounds and search figures.
+inline void add_bound_keys(Json& report, const embed::EmbedResult& r) {
+  if (!r.branch_and_bound) return;
+  const auto& b = *r.branch_and_bound;
+  report["lower_bound"] = b.lower_bound;
+  report["gap"] = b.gap;
+  report["proven"] = b.proven;
+  report["time_to_best_s"] = b.time_to_best_s;
+  report["nodes"] = b.nodes;
+}
+
+inline Json smoothing_json(const quad::SmoothingOptions& options, const quad::SmoothingResult& r) {
+  return {{"rounds", options.rounds},
+          {"length_before", r.length_before},
+          {"length_after", r.length_after},
+          {"length_after_round", r.length_after_round},
+          {"retraced", r.retraced},
+          {"kept", r.kept},
+          {"seconds", r.seconds}};
+}
+
+/// Why an embedding is not complete, for the error line (empty if it is).
+inline std::string incomplete_reason(const embed::EmbedResult& r) {
+  if (r.complete) return {};
+  if (r.invalid_patches)
+    return "the embedding puts the target boundary inside a layout face (check the landmarks and the layout's "
+           "orientation)";
+  if (r.greedy)
+    return "no complete embedding: " + std::to_string(r.missing_edges.size()) +
+           " layout edges are blocked (try --algo bnb)";
+  if (r.timed_out) return "no complete embedding found within the time limit";
+  return "no insertion order gives a valid embedding (edges blocked, or the target boundary inside a layout "
+         "face): check the landmarks and the layout's orientation";
+}
+
+}  // namespace apps

@@ -1,0 +1,5 @@
+add_executable(test_collection test_collection.cpp)
+target_link_libraries(test_collection PRIVATE test_main collection)
+target_include_directories(test_collection PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../embed)
+target_compile_definitions(test_collection PRIVATE LE_SHARED_DATA="${LE_SHARED_DATA}")
+catch_discover_tests(test_collection)

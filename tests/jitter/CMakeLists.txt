@@ -1,0 +1,5 @@
+add_executable(test_jitter test_landmark_walk.cpp test_jitter_experiment.cpp)
+target_link_libraries(test_jitter PRIVATE test_main jitter)
+target_include_directories(test_jitter PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../embed)
+target_compile_definitions(test_jitter PRIVATE LE_SHARED_DATA="${LE_SHARED_DATA}")
+catch_discover_tests(test_jitter)
