@@ -87,11 +87,7 @@ int main(int argc, char** argv) {
   app.add_flag("--list", list_only, "print the collection (name, mesh, landmark file; tab-separated) and exit")
       ->excludes(gather);
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kOk : kUsage;
-  }
+  if (const auto exit_code = apps::parse_command_line(app, argc, argv)) return *exit_code;
   std::sort(settings.only.begin(), settings.only.end());
   settings.only.erase(std::unique(settings.only.begin(), settings.only.end()), settings.only.end());
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -60,11 +60,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1000))
       ->default_val(0);
   app.add_option("--out", out_dir, "output directory")->default_val("collection");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kOk : kUsage;
-  }
+  if (const auto exit_code = apps::parse_command_line(app, argc, argv)) return *exit_code;
   // Leftovers of another collection would join this one unnoticed.
   for (const char* sub : {"models", "landmarks"}) {
     std::error_code ec;

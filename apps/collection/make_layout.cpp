@@ -57,11 +57,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_path, "layout OBJ to write")->default_val("layout.obj");
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kOk : kUsage;
-  }
+  if (const auto exit_code = apps::parse_command_line(app, argc, argv)) return *exit_code;
   const std::filesystem::path out(out_path);
   if (out.filename().empty() || std::filesystem::is_directory(out)) {
     std::cerr << "error: --out '" << out_path << "' must name a file\n";

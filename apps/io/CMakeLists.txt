@@ -8,6 +8,9 @@ add_library(app_io
   export.cpp
   polygon_export.cpp
   textured_export.cpp
+  quad_export.cpp
+  map_export.cpp
+  report.cpp
 )
 target_include_directories(app_io PUBLIC ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(app_io

@@ -1,19 +1,17 @@
 #pragma once
 // Command-line options shared by the tools that embed a layout (`embed`,
 // `quadmesh`, `jitter-experiment`): inputs, landmarks, orientation, algorithm and
-// branch-and-bound settings, the progress line and the report sections.
+// branch-and-bound settings, the progress line and the output directory.
 #include "io/atomic_output.hpp"
 #include "embed/problem.hpp"
 #include "embed/run.hpp"
-#include "quad/smoothing.hpp"
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include <unistd.h>
 
-#include <cmath>
 #include <memory>
+#include <optional>
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
@@ -21,12 +19,6 @@
 #include <vector>
 
 namespace apps {
-
-using Json = nlohmann::ordered_json;
-
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 class EmbeddingCli {
 public:
@@ -67,18 +59,19 @@ public:
         ->default_val("candidates");
   }
 
-  /// After parsing. @throw UsageError for a wrong number of inputs.
-  embed::ProblemOptions problem_options() const {
-    embed::ProblemOptions options;
-    if (!layout_.empty()) {
-      if (positional_.size() != 1) throw UsageError("with --layout give exactly one positional argument, the target");
-      options.layout_path = layout_;
-      options.target_path = positional_[0];
-    } else {
-      if (positional_.size() != 2) throw UsageError("expected LAYOUT TARGET (see --help)");
-      options.layout_path = positional_[0];
-      options.target_path = positional_[1];
+  /// After parsing; nullopt, after an error line, for a wrong number of inputs.
+  std::optional<embed::ProblemOptions> problem_options() const {
+    const bool with_layout = !layout_.empty();
+    if (positional_.size() != (with_layout ? 1u : 2u)) {
+      std::cerr << "error: "
+                << (with_layout ? "with --layout give exactly one positional argument, the target"
+                                : "expected LAYOUT TARGET (see --help)")
+                << '\n';
+      return std::nullopt;
     }
+    embed::ProblemOptions options;
+    options.layout_path = with_layout ? layout_ : positional_[0];
+    options.target_path = positional_.back();
     options.landmarks_path = landmarks_;
     options.orientation = flip_ ? embed::OrientationPolicy::Flip
                           : keep_ ? embed::OrientationPolicy::Keep
@@ -145,88 +138,6 @@ inline std::unique_ptr<io::AtomicOutputDir> open_output(const std::string& out_d
     std::cerr << "error: cannot write to --out '" << out_dir << "': " << e.what() << '\n';
     return nullptr;
   }
-}
-
-inline Json finite_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
-
-inline Json topology_json(const embed::SurfaceTopology& t) {
-  return {{"vertices", t.num_vertices}, {"edges", t.num_edges}, {"faces", t.num_faces},
-          {"boundary_loops", t.num_boundary_loops}, {"euler_characteristic", t.euler_characteristic()}};
-}
-
-inline Json bnb_settings_json(const embed::BranchAndBoundSettings& s) {
-  return {{"gap", s.gap},
-          {"time_limit_s", finite_or_null(s.time_limit_s)},
-          {"threads", s.threads},
-          {"greedy_init", s.greedy_init},
-          {"priority", embed::to_string(s.priority)},
-          {"lower_bound", s.lower_bound == embed::LowerBoundKind::EmbeddedOnly ? "embedded-only" : "candidates"},
-          {"hashing", s.hashing},
-          {"delay_nonconflicting", s.delay_nonconflicting}};
-}
-
-/// The algorithm's own report section.
-inline Json algorithm_json(const embed::EmbedSettings& settings, const embed::EmbedResult& r) {
-  if (r.greedy) return {{"settled_nodes", r.greedy->settled_nodes}};
-  const auto& b = *r.branch_and_bound;
-  Json greedy = Json::object();
-  for (const auto& [name, cost] : b.greedy_costs) greedy[name] = cost;
-  return {{"settings", bnb_settings_json(settings.branch_and_bound)},
-          {"threads", b.threads},
-          {"best_from", b.best_from},
-          {"timed_out", b.timed_out},
-          {"greedy_costs", greedy},
-          {"greedy_s", b.greedy_seconds},
-          {"states_created", b.states_created},
-          {"duplicates_skipped", b.duplicates_skipped},
-          {"peak_queue", b.peak_queue},
-          {"peak_live_states", b.peak_live_states},
-          {"peak_rss_mib", b.peak_rss_mib}};
-}
-
-/// Branch-and-bound: every change of the global bounds (empty for greedy).
-inline Json bound_events_json(const embed::EmbedResult& r) {
-  Json events = Json::array();
-  if (r.branch_and_bound)
-    for (const auto& e : r.branch_and_bound->events)
-      events.push_back({{"time_s", e.time_s}, {"upper_bound", finite_or_null(e.upper_bound)},
-                        {"lower_bound", finite_or_null(e.lower_bound)}});
-  return events;
-}
-
-/// Top-level report keys of branch-and-bound: cost bounds and search figures.
-inline void add_bound_keys(Json& report, const embed::EmbedResult& r) {
-  if (!r.branch_and_bound) return;
-  const auto& b = *r.branch_and_bound;
-  report["lower_bound"] = b.lower_bound;
-  report["gap"] = b.gap;
-  report["proven"] = b.proven;
-  report["time_to_best_s"] = b.time_to_best_s;
-  report["nodes"] = b.nodes;
-}
-
-inline Json smoothing_json(const quad::SmoothingOptions& options, const quad::SmoothingResult& r) {
-  return {{"rounds", options.rounds},
-          {"length_before", r.length_before},
-          {"length_after", r.length_after},
-          {"length_after_round", r.length_after_round},
-          {"retraced", r.retraced},
-          {"kept", r.kept},
-          {"seconds", r.seconds}};
-}
-
-/// Why an embedding is not complete, for the error line (empty if it is).
-inline std::string incomplete_reason(const embed::EmbedResult& r) {
-  if (r.complete) return {};
-  if (r.invalid_patches)
-    return "the embedding puts the target boundary inside a layout face (check the landmarks and the layout's "
-           "orientation)";
-  if (r.greedy)
-    return "no complete embedding: " + std::to_string(r.missing_edges.size()) +
-           " layout edges are blocked (try --algo bnb)";
-  if (r.timed_out) return "no complete embedding found within the time limit";
-  return "no insertion order gives a valid embedding (edges blocked, or the target boundary inside a layout "
-         "face): check the landmarks and the layout's orientation";
 }
 
 }  // namespace apps

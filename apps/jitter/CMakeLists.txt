@@ -8,6 +8,6 @@ add_library(jitter
 target_include_directories(jitter PUBLIC ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(jitter PUBLIC embed::embed)
 
-add_executable(jitter_experiment main.cpp)
+add_executable(jitter_experiment main.cpp jitter_report.cpp)
 set_target_properties(jitter_experiment PROPERTIES OUTPUT_NAME jitter-experiment)
 target_link_libraries(jitter_experiment PRIVATE jitter app_io)

@@ -1,33 +1,23 @@
 // quadmesh: embeds a layout, then resamples each patch into a regular grid
 // of quads, giving a quad mesh whose base complex is the layout.
-// Thin by design: parse, call libembed and libquad, write.
+// The pipeline: parse, load, embed, smooth, quad mesh, measure, write.
 #include "io/embedding_cli.hpp"
+#include "io/quad_export.hpp"
+#include "io/report.hpp"
 #include "io/report_errors.hpp"
 
-#include "embed/errors.hpp"
-#include "io/atomic_output.hpp"
-#include "io/embedding_export.hpp"
-#include "io/export.hpp"
-#include "io/polygon_export.hpp"
 #include "embed/patches.hpp"
 #include "embed/path_network.hpp"
-#include "quad/smoothing.hpp"
 #include "quad/quad_mesh.hpp"
+#include "quad/smoothing.hpp"
 
-#include <chrono>
-#include <fstream>
+#include <cmath>
 #include <iostream>
-#include <map>
-#include <memory>
 #include <optional>
 
 namespace {
 
 enum ExitCode { kOk = 0, kUsage = 1, kInvalidInput = 2, kInternal = 4 };
-
-using apps::Json;
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 const char* kDescription = R"(Quad-remesh a triangle mesh along an embedded layout.
 
@@ -58,58 +48,11 @@ Example:
   quadmesh --layout examples/fish/fish_layout.obj examples/fish/fish.obj --time-limit 20 --out out/fish-quads
 )";
 
-/// The quad mesh as polygons, with its cell data.
-io::PolygonSurface quad_surface(const quad::QuadMeshResult& r, const std::vector<double>& jacobians) {
-  io::PolygonSurface s;
-  s.points = r.mesh.points;
-  std::vector<int> faces;
-  for (size_t i = 0; i < r.mesh.quads.size(); ++i) {
-    s.polygons.emplace_back(r.mesh.quads[i].begin(), r.mesh.quads[i].end());
-    faces.push_back(r.layout.patch_face[r.mesh.quad_patch[i]]);
-  }
-  s.int_cell_data = {{"patch", r.mesh.quad_patch}, {"layout_face", faces}};
-  s.double_cell_data = {{"scaled_jacobian", jacobians}};
-  return s;
-}
-
-void write_glb(const std::string& path, const quad::QuadMeshResult& r) {
-  io::LabeledSurface triangles;
-  io::LabeledPolylines lines;
-  triangles.points = lines.points = r.mesh.points;
-  for (size_t i = 0; i < r.mesh.quads.size(); ++i) {
-    const auto& q = r.mesh.quads[i];
-    triangles.triangles.push_back({q[0], q[1], q[2]});
-    triangles.triangles.push_back({q[0], q[2], q[3]});
-    triangles.face_labels.insert(triangles.face_labels.end(), 2, r.mesh.quad_patch[i]);
-    for (int k = 0; k < 4; ++k)
-      if (q[k] < q[(k + 1) % 4]) lines.lines.push_back({q[k], q[(k + 1) % 4]});  // each shared edge once
-  }
-  // Boundary edges of a disk are used by one quad only, possibly in the
-  // direction skipped above: add them too.
-  std::map<std::pair<int, int>, int> uses;
-  for (const auto& q : r.mesh.quads)
-    for (int k = 0; k < 4; ++k) ++uses[{std::min(q[k], q[(k + 1) % 4]), std::max(q[k], q[(k + 1) % 4])}];
-  for (const auto& q : r.mesh.quads)
-    for (int k = 0; k < 4; ++k)
-      if (q[k] > q[(k + 1) % 4] && uses[{q[(k + 1) % 4], q[k]}] == 1) lines.lines.push_back({q[k], q[(k + 1) % 4]});
-  io::write_glb(path, triangles, lines);
-}
-
-/// The quad mesh coloured by patch with its edges drawn; it lies on the
-/// target, so drawing the target as well would only z-fight with it.
-void render(const std::string& path, const quad::QuadMeshResult& r, const io::PolygonSurface& quads) {
-  io::RenderLayer mesh;
-  mesh.surface.points = quads.points;
-  mesh.surface.polygons = quads.polygons;
-  mesh.labels = r.mesh.quad_patch;
-  mesh.show_edges = true;
-  io::render_png(path, {mesh});
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  const auto t_start = Clock::now();
+  using apps::seconds_since;
+  const auto t_start = apps::Clock::now();
   CLI::App app{kDescription, "quadmesh"};
   apps::EmbeddingCli cli;
   cli.add_options(app);
@@ -126,11 +69,7 @@ int main(int argc, char** argv) {
                                     "target quad edge length in model units (default: mean target edge length)");
   app.add_option("--faces", quad_options.faces, "approximate number of quads instead of --edge-length")
       ->excludes(length_opt);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kOk : kUsage;
-  }
+  if (const auto exit_code = apps::parse_command_line(app, argc, argv)) return *exit_code;
   if (length_opt->count() > 0 && !(quad_options.edge_length > 0 && std::isfinite(quad_options.edge_length))) {
     std::cerr << "error: --edge-length must be a positive length, got " << quad_options.edge_length << '\n';
     return kInvalidInput;
@@ -139,33 +78,27 @@ int main(int argc, char** argv) {
     std::cerr << "error: --faces must be a positive count, got " << quad_options.faces << '\n';
     return kInvalidInput;
   }
-  embed::ProblemOptions options;
-  try {
-    options = cli.problem_options();
-  } catch (const apps::UsageError& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return kUsage;
-  }
+  const std::optional<embed::ProblemOptions> options = cli.problem_options();
+  if (!options) return kUsage;
   const embed::EmbedSettings settings = cli.embed_settings();
-  const bool quiet = cli.quiet();
   auto stage = [&](const std::string& what, double seconds) {
-    if (!quiet) std::cerr << "[quadmesh] " << what << " (" << seconds << " s)\n";
+    if (!cli.quiet()) std::cerr << "[quadmesh] " << what << " (" << seconds << " s)\n";
   };
 
   const auto out = apps::open_output(out_dir);
   if (!out) return kUsage;
 
   return apps::report_errors([&]() -> int {
-    const embed::Problem problem = embed::load_problem(options);
+    const embed::Problem problem = embed::load_problem(*options);
     for (const auto& w : problem.warnings) std::cerr << "warning: " << w << '\n';
     const double load_s = seconds_since(t_start);
-    stage("loaded " + options.target_path + " and " + options.layout_path, load_s);
+    stage("loaded " + options->target_path + " and " + options->layout_path, load_s);
 
     embed::Embedding embedding(problem.layout, problem.target, problem.landmarks);
     const embed::EmbedResult embedded = embed::run_embedding(embedding, settings);
     cli.end_progress();
     if (!embedded.complete) {
-      std::cerr << "error: cannot embed layout '" << options.layout_path << "' into '" << options.target_path
+      std::cerr << "error: cannot embed layout '" << options->layout_path << "' into '" << options->target_path
                 << "': " << apps::incomplete_reason(embedded) << '\n';
       return kInvalidInput;
     }
@@ -181,7 +114,7 @@ int main(int argc, char** argv) {
             smoothed->seconds);
     }
 
-    const auto t_quad = Clock::now();
+    const auto t_quad = apps::Clock::now();
     const quad::QuadMeshResult quads = quad::make_quad_mesh(network, quad_options);
     const double quad_s = seconds_since(t_quad);
     for (const auto& n : quads.notices) std::cerr << "notice: " << n << '\n';
@@ -189,63 +122,18 @@ int main(int argc, char** argv) {
               std::to_string(quads.layout.patches.size()) + " patches",
           quad_s);
 
-    const auto t_quality = Clock::now();
+    const auto t_quality = apps::Clock::now();
     const int patch_count = static_cast<int>(quads.layout.patches.size());
     const quad::QuadQuality quality = quad::measure_quality(quads.mesh, patch_count, network.mesh, network.face_patch);
     const auto jacobians = quad::scaled_jacobians(quads.mesh);
     const double quality_s = seconds_since(t_quality);
     stage("measured quality", quality_s);
 
-    const auto t_write = Clock::now();
-    const io::PolygonSurface surface = quad_surface(quads, jacobians);
-    io::write_obj(out->file("quads.obj").string(), surface);
-    io::write_vtp(out->file("quads.vtp").string(), surface);
-    write_glb(out->file("quads.glb").string(), quads);
-    io::write_vtp(out->file("paths.vtp").string(), io::path_polylines(network), "layout_edge");
-    bool rendered = false;
-    if (io::display_available()) {
-      render(out->file("quads.png").string(), quads, surface);
-      rendered = true;
-    } else {
-      std::cerr << "notice: no X display, quads.png not rendered (run under xvfb-run -a for it)\n";
-    }
+    const auto t_write = apps::Clock::now();
+    const bool rendered = io::write_quad_files(*out, quads, jacobians, network);
 
-    Json valences = Json::object();
-    for (const auto& [valence, count] : quality.irregular_valences) valences[std::to_string(valence)] = count;
-    Json report = {{"version", LE_VERSION},
-                   {"quad_count", quality.quad_count},
-                   {"patch_count", quality.patch_count},
-                   {"min_scaled_jacobian", quality.min_scaled_jacobian},
-                   {"mean_scaled_jacobian", quality.mean_scaled_jacobian},
-                   {"max_angle_deviation_deg", quality.max_angle_deviation_deg},
-                   {"flipped_quads", quality.flipped_quads},
-                   {"degenerate_quads", quality.degenerate_quads},
-                   {"hausdorff_relative", quality.hausdorff_relative},
-                   {"irregular_vertices", valences},
-                   {"boundary_vertices", quality.boundary_vertices},
-                   {"vertices", quads.mesh.points.size()}};
-    report["inputs"] = {{"layout", options.layout_path},
-                        {"target", options.target_path},
-                        {"landmarks", cli.landmarks_path().empty() ? Json(nullptr) : Json(cli.landmarks_path())},
-                        {"target_topology", apps::topology_json(problem.target_topology)},
-                        {"layout_topology", apps::topology_json(problem.layout_topology)}};
-    report["quad_layout"] = {{"split_ngons", quads.layout.split},
-                             {"chords", quads.num_chords},
-                             {"edge_length", quads.edge_length},
-                             {"requested_faces", quad_options.faces > 0 ? Json(quad_options.faces) : Json(nullptr)},
-                             {"patch_counts", quads.patch_counts},
-                             {"uniform_weight_patches", quads.uniform_weight_patches},
-                             {"dividing_edges_split", quads.dividing_edges_split},
-                             {"notices", quads.notices}};
-    Json embedding_json = {{"algorithm", cli.algorithm_name()},
-                           {"cost", embedded.cost},
-                           {"layout_flipped", problem.layout_flipped},
-                           {"warnings", problem.warnings}};
-    apps::add_bound_keys(embedding_json, embedded);
-    embedding_json["details"] = apps::algorithm_json(settings, embedded);
-    report["embedding"] = embedding_json;
-    report["smoothing"] = smoothed ? apps::smoothing_json(smoothing, *smoothed) : Json(nullptr);
-    report["rendered_png"] = rendered;
+    apps::Json report = apps::quadmesh_report(cli, *options, problem, settings, embedded, quad_options, quads,
+                                              quality, smoothing, smoothed, rendered);
     report["timings"] = {{"load_s", load_s},
                          {"embed_s", embedded.seconds},
                          {"smooth_s", smoothed ? smoothed->seconds : 0.0},
@@ -253,21 +141,9 @@ int main(int argc, char** argv) {
                          {"quality_s", quality_s},
                          {"write_s", seconds_since(t_write)},
                          {"total_s", seconds_since(t_start)}};
-    {
-      std::ofstream json(out->file("report.json"));
-      json << report.dump(2) << '\n';
-      if (!json) throw std::runtime_error("cannot write report.json");
-    }
+    apps::write_json(out->file("report.json"), report);
     out->commit();
-    if (!quiet)
-      std::cout << "quadmesh: " << quality.quad_count << " quads, " << quality.patch_count
-                << " patches, min scaled Jacobian " << quality.min_scaled_jacobian << ", " << quality.flipped_quads
-                << " flipped, Hausdorff " << quality.hausdorff_relative << " of the diagonal\nwrote " << out_dir
-                << "/\n";
-    if (quality.flipped_quads > 0 || quality.degenerate_quads > 0)
-      std::cerr << "warning: " << quality.flipped_quads << " inverted and " << quality.degenerate_quads
-                << " degenerate quads (a corner turns against the surface: the layout's patches have reflex or "
-                   "needle corners there, or the quads are coarser than the surface's creases)\n";
+    apps::print_quadmesh_summary(quality, out_dir, cli.quiet());
     return kOk;
   });
 }

@@ -1,0 +1,28 @@
+#pragma once
+// Maps between two models (libmap) as the writers' plain arrays, and the
+// texture-transfer preview.
+#include "io/atomic_output.hpp"
+#include "io/export.hpp"
+#include "io/polygon_export.hpp"
+
+#include "map/surface_map.hpp"
+
+namespace io {
+
+/// `mesh`'s surface with `connectivity`'s faces: connectivity's vertices
+/// placed where `to_mesh` maps them.
+LabeledSurface remeshed_surface(const embed::RefinableMesh& mesh, const embed::RefinableMesh& connectivity,
+                                const map::VertexMap& to_mesh);
+
+/// `mesh` with the distortion per triangle as cell data (area_ratio,
+/// conformal_ratio, symmetric_dirichlet, flipped).
+PolygonSurface distortion_surface(const embed::RefinableMesh& mesh, const map::Distortion& d);
+
+/// The texture-transfer preview in `out`: a_textured.glb (a checkerboard
+/// projected onto A), b_textured.glb (carried to B by the map) and, with an
+/// X display, preview.png with both side by side; without one a notice says
+/// so. Returns whether the PNG was rendered.
+bool write_texture_preview(const AtomicOutputDir& out, const embed::RefinableMesh& a, const embed::RefinableMesh& b,
+                           const map::CrossParameterization& m);
+
+}  // namespace io

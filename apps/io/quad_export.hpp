@@ -1,0 +1,21 @@
+#pragma once
+// The files of a quad mesh (libquad): OBJ, VTK, glTF and a render.
+#include "io/atomic_output.hpp"
+#include "io/polygon_export.hpp"
+
+#include "embed/path_network.hpp"
+
+#include "quad/quad_mesh.hpp"
+
+#include <string>
+#include <vector>
+
+namespace io {
+
+/// quadmesh's files in `out`: quads.obj, quads.vtp, quads.glb, paths.vtp
+/// (the layout edges of `network`) and, with an X display, quads.png; without
+/// one a notice says so. Returns whether the PNG was rendered.
+bool write_quad_files(const AtomicOutputDir& out, const quad::QuadMeshResult& r, const std::vector<double>& jacobians,
+                      const embed::PathNetwork& network);
+
+}  // namespace io
