@@ -39,6 +39,7 @@ add_subdirectory(libembed)
 add_subdirectory(libquad)
 add_subdirectory(libmap)
 add_subdirectory(apps)
+include(cmake/install.cmake)
 
 option(LE_BUILD_TESTS "Build the Catch2 test suite" ON)
 if(LE_BUILD_TESTS)
