@@ -5,7 +5,7 @@
 
 #include "embed/errors.hpp"
 #include "io/atomic_output.hpp"
-#include "io/polygon_export.hpp"
+#include "io/obj_writer.hpp"
 #include "jitter/landmark_walk.hpp"
 #include "embed/landmarks.hpp"
 #include "embed/layout_decimation.hpp"

@@ -6,7 +6,7 @@
 
 #include "embed/errors.hpp"
 #include "io/atomic_output.hpp"
-#include "io/polygon_export.hpp"
+#include "io/obj_writer.hpp"
 #include "embed/landmarks.hpp"
 #include "embed/layout_decimation.hpp"
 #include "embed/polygon_soup.hpp"

@@ -7,8 +7,10 @@
 #include "io/embedding_cli.hpp"
 #include "io/embedding_export.hpp"
 #include "io/map_export.hpp"
+#include "io/obj_writer.hpp"
 #include "io/report.hpp"
 #include "io/report_errors.hpp"
+#include "io/vtk_writer.hpp"
 
 #include "embed/errors.hpp"
 #include "embed/patches.hpp"

@@ -3,9 +3,11 @@
 // io/report.hpp.
 #include "io/embedding_cli.hpp"
 #include "io/embedding_export.hpp"
-#include "io/export.hpp"
+#include "io/gltf_writer.hpp"
+#include "io/obj_writer.hpp"
 #include "io/report.hpp"
 #include "io/report_errors.hpp"
+#include "io/vtk_writer.hpp"
 
 #include "embed/embedding_file.hpp"
 #include "embed/patches.hpp"

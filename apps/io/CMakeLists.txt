@@ -5,9 +5,12 @@ add_library(app_io
   atomic_output.cpp
   bounds_plot.cpp
   embedding_export.cpp
-  export.cpp
-  polygon_export.cpp
-  textured_export.cpp
+  checks.cpp
+  vtk_writer.cpp
+  gltf_writer.cpp
+  obj_writer.cpp
+  image.cpp
+  render.cpp
   quad_export.cpp
   map_export.cpp
   report.cpp

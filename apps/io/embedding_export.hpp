@@ -1,7 +1,7 @@
 #pragma once
 // Turns a path network (an embedding's result, possibly smoothed) into the
 // plain arrays the writers take.
-#include "io/export.hpp"
+#include "io/surfaces.hpp"
 #include "embed/path_network.hpp"
 
 namespace io {

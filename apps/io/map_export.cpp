@@ -1,6 +1,8 @@
 #include "io/map_export.hpp"
 
-#include "io/textured_export.hpp"
+#include "io/gltf_writer.hpp"
+#include "io/image.hpp"
+#include "io/render.hpp"
 
 #include "map/texture_transfer.hpp"
 

@@ -2,8 +2,7 @@
 // Maps between two models (libmap) as the writers' plain arrays, and the
 // texture-transfer preview.
 #include "io/atomic_output.hpp"
-#include "io/export.hpp"
-#include "io/polygon_export.hpp"
+#include "io/surfaces.hpp"
 
 #include "map/surface_map.hpp"
 

@@ -1,7 +1,10 @@
 #include "io/quad_export.hpp"
 
 #include "io/embedding_export.hpp"
-#include "io/export.hpp"
+#include "io/gltf_writer.hpp"
+#include "io/obj_writer.hpp"
+#include "io/render.hpp"
+#include "io/vtk_writer.hpp"
 
 #include <algorithm>
 #include <iostream>

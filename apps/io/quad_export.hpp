@@ -1,10 +1,8 @@
 #pragma once
 // The files of a quad mesh (libquad): OBJ, VTK, glTF and a render.
 #include "io/atomic_output.hpp"
-#include "io/polygon_export.hpp"
 
 #include "embed/path_network.hpp"
-
 #include "quad/quad_mesh.hpp"
 
 #include <string>

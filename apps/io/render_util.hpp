@@ -1,14 +1,14 @@
 #pragma once
-// Private helpers shared by the offscreen renderers of polygon_export.cpp
-// (render_png) and textured_export.cpp (render_textured_png): option checks,
-// the X connection handed to VTK, VTK error collection, the camera, an
-// offscreen window, in-memory PNG encoding and writing the bytes to a file.
+// Private helpers of the offscreen renderers (render.cpp) and the PNG
+// encoder (image.cpp): the X connection handed to VTK, VTK error collection,
+// the camera, an offscreen window, images as VTK data and in-memory PNG
+// encoding.
 //
-// Not installed; only the two .cpp files above include it. Everything here is
-// inline except open_x_display()/close_x_display(), which are defined at the
-// end of polygon_export.cpp, after <X11/Xlib.h> (whose macros would clash
-// with VTK and Eigen names if this header included it).
-#include "io/polygon_export.hpp"  // RenderOptions
+// Not installed. Everything here is inline except
+// open_x_display()/close_x_display(), which are defined at the end of
+// render.cpp, after <X11/Xlib.h> (whose macros would clash with VTK and Eigen
+// names if this header included it).
+#include "io/render.hpp"
 #include "writer_util.hpp"
 
 #include <vtkCamera.h>
@@ -27,51 +27,14 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
-#include <filesystem>
-#include <fstream>
-#include <locale>
-#include <sstream>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
 namespace io::render_util {
 
 // ---------------------------------------------------------------------------
-// Validation
-
-inline std::string format_point(const Eigen::Vector3d& p) {
-  std::ostringstream s;
-  s.imbue(std::locale::classic());
-  s << '(' << p.x() << ", " << p.y() << ", " << p.z() << ')';
-  return s.str();
-}
-
-inline bool is_unit_color(const std::array<float, 3>& c) {
-  return std::all_of(c.begin(), c.end(),
-                     [](float x) { return std::isfinite(x) && x >= 0.0f && x <= 1.0f; });
-}
-
-/// Image size, view direction and background of `options`; `prefix` is
-/// "render_png('path'): " or similar.
-inline void check_render_options(const std::string& prefix, const RenderOptions& options) {
-  constexpr int max_size = 16384;
-  if (options.width < 1 || options.height < 1 || options.width > max_size ||
-      options.height > max_size) {
-    throw std::invalid_argument(prefix + "image size " + std::to_string(options.width) + " x " +
-                                std::to_string(options.height) + " (need 1 to " +
-                                std::to_string(max_size) + " pixels each way)");
-  }
-  if (!options.view_direction.allFinite() || !(options.view_direction.norm() > 0.0)) {
-    throw std::invalid_argument(prefix + "view direction " + format_point(options.view_direction) +
-                                " is not a finite non-zero vector");
-  }
-  if (!is_unit_color(options.background)) {
-    throw std::invalid_argument(prefix + "background colour components must be in [0, 1]");
-  }
-}
-
-// ---------------------------------------------------------------------------
-// X display (defined at the end of polygon_export.cpp)
+// X display (defined at the end of render.cpp)
 
 /// An Xlib connection to $DISPLAY (a Display*), or null when none can be
 /// opened; a refused connection is retried for a short while (an X server
@@ -195,24 +158,24 @@ inline vtkSmartPointer<vtkUnsignedCharArray> png_bytes(const std::string& contex
   return png;
 }
 
-/// Writes `size` bytes to `path`, replacing the file. A new file that could
-/// not be written completely is removed again. @throw std::runtime_error
-/// "FUNCTION: cannot open 'path' for writing" or "FUNCTION: error while
-/// writing 'path'".
-inline void write_bytes(const char* function, const std::string& path, const void* data,
-                        std::size_t size) {
-  std::error_code ec;
-  const bool existed = std::filesystem::exists(path, ec);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) {
-    throw std::runtime_error(std::string(function) + ": cannot open '" + path + "' for writing");
+
+// ---------------------------------------------------------------------------
+// Images
+
+/// The image as VTK image data: 3 unsigned char components, rows from the
+/// bottom (VTK's convention, which vtkPNGWriter flips back and vtkTexture maps
+/// to texture coordinate v = 0).
+inline vtkSmartPointer<vtkImageData> to_vtk_image(const RgbImage& image) {
+  auto data = vtkSmartPointer<vtkImageData>::New();
+  data->SetDimensions(image.width, image.height, 1);
+  data->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+  auto* out = static_cast<unsigned char*>(data->GetScalarPointer());
+  const std::size_t row = static_cast<std::size_t>(image.width) * 3;
+  for (int y = 0; y < image.height; ++y) {
+    const std::size_t from = static_cast<std::size_t>(image.height - 1 - y) * row;
+    std::memcpy(out + static_cast<std::size_t>(y) * row, image.rgb.data() + from, row);
   }
-  out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
-  out.close();
-  if (!out) {
-    if (!existed) std::filesystem::remove(path, ec);  // no half-written file
-    throw std::runtime_error(std::string(function) + ": error while writing '" + path + "'");
-  }
+  return data;
 }
 
 }  // namespace io::render_util

@@ -1,10 +1,14 @@
 #pragma once
-// Private helpers shared by the writers (export.cpp, polygon_export.cpp,
-// textured_export.cpp): VTK error collection, the one way .vtp files are
-// written, and glTF buffer views and accessors. Not installed.
+// Private helpers shared by the writers and the renderer: VTK error
+// collection, VTK points and cells and the one way .vtp files are written,
+// glTF buffer views and accessors, vertex normals, and writing bytes to a
+// file. Not installed.
+#include "io/surfaces.hpp"
+
 #include <tiny_gltf.h>  // declarations only; the implementation is in libtinygltf.so
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross()
 #include <vtkCellArray.h>
 #include <vtkCommand.h>
 #include <vtkExecutive.h>
@@ -17,6 +21,8 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -138,6 +144,57 @@ int add_accessor(tinygltf::Model& model, const std::vector<T>& values, int compo
   }
   model.accessors.push_back(accessor);
   return static_cast<int>(model.accessors.size()) - 1;
+}
+
+/// Points (as doubles) and polygon cells; no cell data.
+inline vtkSmartPointer<vtkPolyData> make_polygon_polydata(const PolygonSurface& s) {
+  auto poly = vtkSmartPointer<vtkPolyData>::New();
+  poly->SetPoints(make_vtk_points(s.points));
+  poly->SetPolys(make_cell_array(s.polygons));
+  return poly;
+}
+
+/// Area-weighted vertex normals (the sum of the adjacent faces' cross
+/// products, normalised); a point without one (unused, or only on
+/// degenerate faces) gets (0, 0, 1), as glTF wants unit normals.
+inline std::vector<Eigen::Vector3d> vertex_normals(const TexturedSurface& s) {
+  std::vector<Eigen::Vector3d> normals(s.points.size(), Eigen::Vector3d::Zero());
+  for (const auto& t : s.triangles) {
+    const Eigen::Vector3d& a = s.points[t[0]];
+    const Eigen::Vector3d& b = s.points[t[1]];
+    const Eigen::Vector3d& c = s.points[t[2]];
+    const Eigen::Vector3d n = (b - a).cross(c - a);  // twice the area times the unit normal
+    for (int v : t) normals[v] += n;
+  }
+  for (Eigen::Vector3d& n : normals) {
+    const double length = n.norm();
+    if (length > 0.0 && std::isfinite(length)) {
+      n /= length;
+    } else {
+      n = Eigen::Vector3d(0.0, 0.0, 1.0);
+    }
+  }
+  return normals;
+}
+
+/// Writes `size` bytes to `path`, replacing the file. A new file that could
+/// not be written completely is removed again. @throw std::runtime_error
+/// "FUNCTION: cannot open 'path' for writing" or "FUNCTION: error while
+/// writing 'path'".
+inline void write_bytes(const char* function, const std::string& path, const void* data,
+                        std::size_t size) {
+  std::error_code ec;
+  const bool existed = std::filesystem::exists(path, ec);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) {
+    throw std::runtime_error(std::string(function) + ": cannot open '" + path + "' for writing");
+  }
+  out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
+  out.close();
+  if (!out) {
+    if (!existed) std::filesystem::remove(path, ec);  // no half-written file
+    throw std::runtime_error(std::string(function) + ": error while writing '" + path + "'");
+  }
 }
 
 }  // namespace io::writer_util

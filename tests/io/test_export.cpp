@@ -1,8 +1,12 @@
-// Tests for io/export.hpp and io/atomic_output.hpp: every file is
+// Tests for the writers of labelled surfaces and polylines (io/vtk_writer.hpp,
+// io/gltf_writer.hpp, io/obj_writer.hpp) and io/atomic_output.hpp: every file is
 // written into a fresh temporary directory and read back with an independent
 // reader (VTK's XML reader, tinygltf's loader, plain text parsing).
 #include "io/atomic_output.hpp"
-#include "io/export.hpp"
+#include "io/gltf_writer.hpp"
+#include "io/obj_writer.hpp"
+#include "io/surfaces.hpp"
+#include "io/vtk_writer.hpp"
 
 #include <catch2/catch.hpp>
 

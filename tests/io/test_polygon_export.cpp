@@ -1,10 +1,13 @@
-// Tests for io/polygon_export.hpp: the polygon writers are read back
+// Tests for the polygon writers (io/vtk_writer.hpp, io/obj_writer.hpp) and
+// render_png (io/render.hpp): the polygon writers are read back
 // with independent readers (VTK's XML reader, plain text parsing); the
 // renderer's PNG is read back with vtkPNGReader. Tests tagged [render] need an
-// X display for their main part and skip it without one; tests/CMakeLists.txt
+// X display for their main part and skip it without one; tests/io/CMakeLists.txt
 // also runs them under xvfb-run when that is installed.
-#include "io/export.hpp"
-#include "io/polygon_export.hpp"
+#include "io/obj_writer.hpp"
+#include "io/render.hpp"
+#include "io/surfaces.hpp"
+#include "io/vtk_writer.hpp"
 
 #include "test_util.hpp"
 

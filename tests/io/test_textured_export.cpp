@@ -1,9 +1,12 @@
-// Tests for io/textured_export.hpp: the checkerboard and its PNG are
+// Tests for textured surfaces (write_textured_glb, checkerboard_image,
+// encode_png, render_textured_png): the checkerboard and its PNG are
 // decoded with vtkPNGReader, the binary glTF is read back with tinygltf
 // (which also decodes the embedded PNG), and the render is read back with
 // vtkPNGReader. Tests tagged [render] need an X display for their main part
-// and skip it without one; tests/CMakeLists.txt also runs them under xvfb-run.
-#include "io/textured_export.hpp"
+// and skip it without one; tests/io/CMakeLists.txt also runs them under xvfb-run.
+#include "io/gltf_writer.hpp"
+#include "io/image.hpp"
+#include "io/render.hpp"
 
 #include "test_util.hpp"
 

@@ -1,39 +1,31 @@
-// Writers for polygon meshes and an offscreen renderer (see io/polygon_export.hpp).
-//
-// Like the writers in export.cpp, everything is validated before a file is
-// touched: std::invalid_argument names the function, the file and the
-// offending element; failures to write throw std::runtime_error naming the
-// path. Helpers shared with the other writers are in writer_util.hpp, those
-// shared with the textured renderer (textured_export.cpp) in render_util.hpp.
-#include "io/polygon_export.hpp"
+// The offscreen renderers (see io/render.hpp). Everything is validated
+// before a file is touched (std::invalid_argument naming the function, the
+// file and the offending element); failures to render or write throw
+// std::runtime_error naming the path. The X display handling, camera,
+// offscreen window and PNG encoding shared by both are in render_util.hpp.
+#include "io/render.hpp"
 
-#include "io/export.hpp"  // label_color
+#include "checks.hpp"
 #include "render_util.hpp"
 
 #include <vtkActor.h>
-#include <vtkCellArray.h>
 #include <vtkCellData.h>
-#include <vtkCommand.h>
-#include <vtkDoubleArray.h>
-#include <vtkExecutive.h>
+#include <vtkFloatArray.h>
 #include <vtkImageData.h>
-#include <vtkIntArray.h>
 #include <vtkNew.h>
+#include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
+#include <vtkTexture.h>
 #include <vtkUnsignedCharArray.h>
-#include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
-#include <locale>
-#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -42,71 +34,19 @@ namespace io {
 
 namespace {
 
-using render_util::ErrorMessages;
-using render_util::format_point;
-using render_util::is_unit_color;
-
-// ---------------------------------------------------------------------------
-// Validation
-
-std::string where(const char* function, const std::string& path) {
-  return std::string(function) + "('" + path + "'): ";
-}
-
-/// Checks a surface; `prefix` is "write_vtp('path'): " or, for a render
-/// layer, "render_png('path'): layer 2: ".
-void check_polygon_surface(const std::string& prefix, const PolygonSurface& s) {
-  const std::size_t n = s.points.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!s.points[i].allFinite()) {
-      throw std::invalid_argument(prefix + "point " + std::to_string(i) + " is not finite " +
-                                  format_point(s.points[i]));
-    }
-  }
-  for (std::size_t f = 0; f < s.polygons.size(); ++f) {
-    const auto& polygon = s.polygons[f];
-    if (polygon.size() < 3) {
-      throw std::invalid_argument(prefix + "polygon " + std::to_string(f) + " has " +
-                                  std::to_string(polygon.size()) + " points (need at least 3)");
-    }
-    for (int v : polygon) {
-      if (v < 0 || static_cast<std::size_t>(v) >= n) {
-        throw std::invalid_argument(prefix + "polygon " + std::to_string(f) + " references point " +
-                                    std::to_string(v) + " but there are " + std::to_string(n) +
-                                    " points");
-      }
-    }
-  }
-
-  std::set<std::string> names;
-  auto check_array = [&](const char* kind, std::size_t index, const std::string& name,
-                         std::size_t size) {
-    if (name.empty()) {
-      throw std::invalid_argument(prefix + kind + " cell array " + std::to_string(index) +
-                                  " has an empty name");
-    }
-    if (!names.insert(name).second) {
-      throw std::invalid_argument(prefix + "cell array name '" + name + "' is used twice");
-    }
-    if (size != s.polygons.size()) {
-      throw std::invalid_argument(prefix + kind + " cell array '" + name + "' has " +
-                                  std::to_string(size) + " values for " +
-                                  std::to_string(s.polygons.size()) +
-                                  " polygons (need one per polygon)");
-    }
-  };
-  for (std::size_t a = 0; a < s.int_cell_data.size(); ++a) {
-    check_array("int", a, s.int_cell_data[a].first, s.int_cell_data[a].second.size());
-  }
-  for (std::size_t a = 0; a < s.double_cell_data.size(); ++a) {
-    check_array("double", a, s.double_cell_data[a].first, s.double_cell_data[a].second.size());
-  }
-}
+using checks::check_image;
+using checks::check_polygon_surface;
+using checks::check_textured_surface;
+using checks::is_unit_color;
+using checks::where;
+using render_util::to_vtk_image;
+using writer_util::make_polygon_polydata;
+using writer_util::vertex_normals;
 
 void check_render_input(const std::string& path, const std::vector<RenderLayer>& layers,
                         const RenderOptions& options) {
   const std::string prefix = where("render_png", path);
-  render_util::check_render_options(prefix, options);
+  checks::check_render_options(prefix, options);
   for (std::size_t l = 0; l < layers.size(); ++l) {
     const RenderLayer& layer = layers[l];
     const std::string layer_prefix = prefix + "layer " + std::to_string(l) + ": ";
@@ -124,29 +64,6 @@ void check_render_input(const std::string& path, const std::vector<RenderLayer>&
                                   " is not in [0, 1]");
     }
   }
-}
-
-// ---------------------------------------------------------------------------
-// VTK
-
-/// Points (as doubles) and polygon cells; no cell data.
-vtkSmartPointer<vtkPolyData> make_polygon_polydata(const PolygonSurface& s) {
-  auto poly = vtkSmartPointer<vtkPolyData>::New();
-  poly->SetPoints(writer_util::make_vtk_points(s.points));
-  poly->SetPolys(writer_util::make_cell_array(s.polygons));
-  return poly;
-}
-
-template <typename ArrayType, typename Value>
-void add_cell_array(vtkPolyData* poly, const std::string& name, const std::vector<Value>& values) {
-  vtkNew<ArrayType> array;
-  array->SetName(name.c_str());
-  array->SetNumberOfComponents(1);
-  array->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    array->SetValue(static_cast<vtkIdType>(i), values[i]);
-  }
-  poly->GetCellData()->AddArray(array);
 }
 
 unsigned char to_byte(float c) {
@@ -190,40 +107,48 @@ vtkSmartPointer<vtkActor> make_actor(const RenderLayer& layer) {
   return actor;
 }
 
+vtkSmartPointer<vtkActor> make_textured_actor(const TexturedSurface& s, vtkTexture* texture) {
+  const std::vector<Eigen::Vector3d> normals = vertex_normals(s);
+  const auto n = static_cast<vtkIdType>(s.points.size());
+
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(n);
+  vtkNew<vtkFloatArray> tcoords;
+  tcoords->SetName("texcoords");
+  tcoords->SetNumberOfComponents(2);
+  tcoords->SetNumberOfTuples(n);
+  vtkNew<vtkFloatArray> point_normals;
+  point_normals->SetName("normals");
+  point_normals->SetNumberOfComponents(3);
+  point_normals->SetNumberOfTuples(n);
+  for (vtkIdType i = 0; i < n; ++i) {
+    const Eigen::Vector3d& p = s.points[i];
+    points->SetPoint(i, p.x(), p.y(), p.z());
+    tcoords->SetTypedTuple(i, std::array<float, 2>{static_cast<float>(s.texcoords[i].x()),
+                                                   static_cast<float>(s.texcoords[i].y())}
+                                  .data());
+    point_normals->SetTypedTuple(i, normals[i].cast<float>().eval().data());
+  }
+
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(points);
+  poly->SetPolys(writer_util::make_cell_array(s.triangles));
+  poly->GetPointData()->SetTCoords(tcoords);
+  poly->GetPointData()->SetNormals(point_normals);
+
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(poly);
+  mapper->ScalarVisibilityOff();
+
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->SetTexture(texture);
+  actor->GetProperty()->SetColor(1.0, 1.0, 1.0);  // the texture's colours unchanged
+  return actor;
+}
+
 }  // namespace
-
-// ---------------------------------------------------------------------------
-
-void write_vtp(const std::string& path, const PolygonSurface& surface) {
-  check_polygon_surface(where("write_vtp", path), surface);
-  vtkSmartPointer<vtkPolyData> poly = make_polygon_polydata(surface);
-  for (const auto& [name, values] : surface.int_cell_data) {
-    add_cell_array<vtkIntArray>(poly, name, values);
-  }
-  for (const auto& [name, values] : surface.double_cell_data) {
-    add_cell_array<vtkDoubleArray>(poly, name, values);
-  }
-  writer_util::write_polydata(path, poly);
-}
-
-void write_obj(const std::string& path, const PolygonSurface& surface) {
-  check_polygon_surface(where("write_obj", path), surface);
-
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error("write_obj: cannot open '" + path + "' for writing");
-  out.imbue(std::locale::classic());  // '.' as decimal point whatever the global locale
-  out.precision(17);                  // round-trips every double
-  for (const auto& p : surface.points) {
-    out << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-  }
-  for (const auto& polygon : surface.polygons) {
-    out << 'f';
-    for (int v : polygon) out << ' ' << v + 1LL;
-    out << '\n';
-  }
-  out.close();
-  if (!out) throw std::runtime_error("write_obj: error while writing '" + path + "'");
-}
 
 void render_png(const std::string& path, const std::vector<RenderLayer>& layers,
                 const RenderOptions& options) {
@@ -260,7 +185,59 @@ void render_png(const std::string& path, const std::vector<RenderLayer>& layers,
 
   const vtkSmartPointer<vtkUnsignedCharArray> png =
       render_util::png_bytes("render_png: cannot encode the image for '" + path + "'", pixels);
-  render_util::write_bytes("render_png", path, png->GetPointer(0),
+  writer_util::write_bytes("render_png", path, png->GetPointer(0),
+                           static_cast<std::size_t>(png->GetNumberOfValues()));
+}
+
+void render_textured_png(const std::string& path, const std::vector<TexturedSurface>& surfaces,
+                         const RgbImage& image, const RenderOptions& options) {
+  const std::string prefix = where("render_textured_png", path);
+  checks::check_render_options(prefix, options);
+  if (surfaces.empty()) throw std::invalid_argument(prefix + "no surfaces (need at least one)");
+  if (surfaces.size() > static_cast<std::size_t>(options.width)) {
+    throw std::invalid_argument(prefix + std::to_string(surfaces.size()) +
+                                " surfaces side by side in an image " +
+                                std::to_string(options.width) +
+                                " pixels wide (need at least one pixel column each)");
+  }
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    check_textured_surface(prefix + "surface " + std::to_string(i) + ": ", surfaces[i]);
+  }
+  check_image(prefix, image);
+
+  // See render_png: the display is opened here and handed to VTK (which
+  // would abort the process without one), and closed after everything else.
+  const render_util::XConnection x_display;
+  if (x_display.get() == nullptr) {
+    throw std::runtime_error("render_textured_png: cannot render '" + path +
+                             "': no X display (set DISPLAY or run under xvfb-run -a)");
+  }
+
+  vtkNew<vtkTexture> texture;
+  texture->SetInputData(to_vtk_image(image));
+  texture->InterpolateOn();
+  texture->RepeatOn();
+
+  render_util::OffscreenWindow window("render_textured_png: cannot render '" + path + "'",
+                                      x_display.get(), options.width, options.height, false);
+  const double n = static_cast<double>(surfaces.size());
+  std::vector<vtkSmartPointer<vtkRenderer>> renderers;
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    auto renderer = vtkSmartPointer<vtkRenderer>::New();
+    renderer->SetViewport(static_cast<double>(i) / n, 0.0, static_cast<double>(i + 1) / n, 1.0);
+    renderer->SetBackground(options.background[0], options.background[1], options.background[2]);
+    renderer->AddActor(make_textured_actor(surfaces[i], texture));
+    // In the window before the camera is aimed, so that ResetCamera knows
+    // the viewport's aspect ratio.
+    window.get()->AddRenderer(renderer);
+    render_util::aim_camera(renderer, options.view_direction);
+    renderers.push_back(renderer);
+  }
+  const vtkSmartPointer<vtkImageData> pixels = window.render_rgb();
+
+  const vtkSmartPointer<vtkUnsignedCharArray> png = render_util::png_bytes(
+      "render_textured_png: cannot encode the image for '" + path + "'", pixels);
+  writer_util::write_bytes("render_textured_png", path, png->GetPointer(0),
                            static_cast<std::size_t>(png->GetNumberOfValues()));
 }
 

@@ -1,28 +1,15 @@
 #pragma once
-// Writers and an offscreen renderer for polygon meshes (quad meshes, patch
-// layouts): VTK XML PolyData with named cell arrays, OBJ with polygon faces,
-// and a PNG render of several layers (needs an X display: run under xvfb-run).
+// Offscreen renders into PNG files: polygon meshes in layers, and textured
+// surfaces side by side. They need an X display (run under xvfb-run -a);
+// ask display_available() first.
+#include "io/surfaces.hpp"
+
 #include <Eigen/Core>
 #include <array>
 #include <string>
 #include <vector>
 
 namespace io {
-
-/// A polygon mesh with named per-cell arrays (each one value per cell).
-struct PolygonSurface {
-  std::vector<Eigen::Vector3d> points;
-  std::vector<std::vector<int>> polygons;  ///< point indices, >= 3 each, counter-clockwise
-  std::vector<std::pair<std::string, std::vector<int>>> int_cell_data;
-  std::vector<std::pair<std::string, std::vector<double>>> double_cell_data;
-};
-
-/// VTK XML PolyData (.vtp), polygon cells, points as doubles, every cell
-/// array written under its name. Validates like the other writers
-/// (std::invalid_argument naming file and element; std::runtime_error on I/O).
-void write_vtp(const std::string& path, const PolygonSurface& surface);
-/// Wavefront OBJ with one `f` line per polygon (1-based), 17 significant digits.
-void write_obj(const std::string& path, const PolygonSurface& surface);
 
 /// One thing to draw in a render.
 struct RenderLayer {
@@ -50,5 +37,11 @@ bool display_available();
 /// no display is available or the file cannot be written.
 void render_png(const std::string& path, const std::vector<RenderLayer>& layers,
                 const RenderOptions& options = {});
+
+/// Renders the surfaces side by side, one viewport each, left to right,
+/// textured with `image`, each camera looking along options.view_direction
+/// at its own surface. @throw std::runtime_error without a display.
+void render_textured_png(const std::string& path, const std::vector<TexturedSurface>& surfaces, const RgbImage& image,
+                         const RenderOptions& options = {});
 
 }  // namespace io
