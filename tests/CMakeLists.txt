@@ -9,6 +9,7 @@ get_filename_component(LE_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABS
 # jitter libraries), apps/ for the command lines, install/ for the package.
 add_executable(test_embed
   embed/test_read_polygon_soup.cpp
+  embed/test_read_stl_and_files.cpp
   embed/test_refinable_mesh.cpp
   embed/test_validation.cpp
   embed/test_embedding.cpp
