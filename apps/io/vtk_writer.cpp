@@ -27,17 +27,6 @@ using writer_util::make_polygon_polydata;
 using writer_util::make_vtk_points;
 using writer_util::write_polydata;
 
-vtkNew<vtkIntArray> make_int_cell_array(const std::string& name, const std::vector<int>& values) {
-  vtkNew<vtkIntArray> array;
-  array->SetName(name.c_str());
-  array->SetNumberOfComponents(1);
-  array->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    array->SetValue(static_cast<vtkIdType>(i), values[i]);
-  }
-  return array;
-}
-
 template <typename ArrayType, typename Value>
 void add_cell_array(vtkPolyData* poly, const std::string& name, const std::vector<Value>& values) {
   vtkNew<ArrayType> array;
@@ -61,7 +50,7 @@ void write_vtp(const std::string& path, const LabeledSurface& surface, const std
   poly->SetPolys(make_cell_array(surface.triangles));
 
   if (!surface.face_labels.empty()) {
-    poly->GetCellData()->AddArray(make_int_cell_array(label_name, surface.face_labels));
+    add_cell_array<vtkIntArray>(poly, label_name, surface.face_labels);
   }
   write_polydata(path, poly);
 }
@@ -77,7 +66,7 @@ void write_vtp(const std::string& path, const LabeledPolylines& lines, const std
   poly->SetLines(make_cell_array(lines.lines));
 
   if (!lines.line_ids.empty()) {
-    poly->GetCellData()->AddArray(make_int_cell_array(id_name, lines.line_ids));
+    add_cell_array<vtkIntArray>(poly, id_name, lines.line_ids);
   }
   write_polydata(path, poly);
 }
