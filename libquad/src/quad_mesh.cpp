@@ -243,7 +243,7 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
     for (int f = 0; f < num_f; ++f) {
       const int n = static_cast<int>(layout.valence(layout.face_handle(f)));
       maps.emplace_back(patch_mesh, f, regular_polygon(n));
-      if (maps.back().map().weights == embed::DiskMapWeights::Uniform) {
+      if (maps.back().map().weights == DiskMapWeights::Uniform) {
         ++result.uniform_weight_patches;
         result.notices.push_back("patch of layout face " + std::to_string(f) +
                                  ": mean-value map folded; used uniform weights");

@@ -43,7 +43,7 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
   const int num_patches = static_cast<int>(patches_.size());
 
   // Start maps: every patch onto its rectangle, each side by arc length.
-  std::vector<embed::DiskMap> maps;
+  std::vector<DiskMap> maps;
   std::vector<std::vector<int>> loop_side(num_patches);  // side of each loop position (-1: a corner)
   std::unordered_map<std::uint64_t, std::pair<int, int>> side_of_edge;  // directed loop edge -> (patch, side)
   for (int p = 0; p < num_patches; ++p) {
@@ -67,7 +67,7 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
         if (i > 0) loop_side[p][(begin + i) % n] = k;
       }
     }
-    maps.push_back(embed::map_disk(mesh, patch_mesh.faces[rect.layout_face], loop, loop_uv));
+    maps.push_back(map_disk(mesh, patch_mesh.faces[rect.layout_face], loop, loop_uv));
     if (maps.back().folded > 0)
       throw std::runtime_error("patch of layout face " + std::to_string(rect.layout_face) +
                                ": the map onto its rectangle folds " + std::to_string(maps.back().folded) +
@@ -113,7 +113,7 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
   std::unordered_map<int, Owner> side_vertex_owner;
   std::vector<std::vector<CornerSource>> sources(num_patches);
   for (int p = 0; p < num_patches; ++p) {
-    const embed::DiskMap& map = maps[p];
+    const DiskMap& map = maps[p];
     sources[p].resize(map.vertices.size());
     for (size_t lv = 0; lv < map.vertices.size(); ++lv) {
       CornerSource& source = sources[p][lv];
@@ -142,7 +142,7 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
   first_triangle_.assign(num_patches, -1);
   const double scale = 1 / settings.unit_length;
   for (int p = 0; p < num_patches; ++p) {
-    const embed::DiskMap& map = maps[p];
+    const DiskMap& map = maps[p];
     first_triangle_[p] = static_cast<int>(problem_.rest.size());
     for (size_t t = 0; t < map.triangles.size(); ++t) {
       std::array<Eigen::Vector3d, 3> rest;

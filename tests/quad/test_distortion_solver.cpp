@@ -1,6 +1,6 @@
 // The distortion solver: injective at every step, never uphill, and at the
 // isometry where one exists (energy 4 by definition of the energy).
-#include "embed/disk_map.hpp"
+#include "quad/tutte_map.hpp"
 #include "embed/shapes.hpp"
 #include "quad/distortion_solver.hpp"
 
@@ -42,7 +42,7 @@ FlatGrid flat_grid(const std::function<Eigen::Vector2d(const Eigen::Vector2d&)>&
   std::reverse(loop.begin(), loop.end());
   std::vector<Eigen::Vector2d> loop_uv;
   for (int v : loop) loop_uv.push_back(boundary(mesh.position(v).head<2>()));
-  const embed::DiskMap start = embed::map_disk(mesh, faces, loop, loop_uv);
+  const quad::DiskMap start = quad::map_disk(mesh, faces, loop, loop_uv);
   REQUIRE(start.folded == 0);
   for (size_t i = start.num_boundary; i < start.vertices.size(); ++i) {
     variable[start.vertices[i]] = g.problem.num_variables++;

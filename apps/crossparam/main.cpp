@@ -1,0 +1,146 @@
+// crossparam: one layout embedded into two models gives a patchwise
+// compatible bijection between them (paper Sec. 5.4); writes the map, each
+// model re-meshed with the other's connectivity, distortion, and with
+// --preview a checkerboard transferred from A to B.
+// The pipeline: parse, load and embed both models, map, write.
+#include "io/atomic_output.hpp"
+#include "io/embedding_cli.hpp"
+#include "io/embedding_export.hpp"
+#include "io/map_export.hpp"
+#include "io/obj_writer.hpp"
+#include "io/report.hpp"
+#include "io/report_errors.hpp"
+#include "io/vtk_writer.hpp"
+
+#include "embed/errors.hpp"
+#include "embed/patches.hpp"
+#include "map/surface_map.hpp"
+#include "quad/smoothing.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+namespace {
+
+enum ExitCode { kOk = 0, kUsage = 1, kInvalidInput = 2, kInternal = 4 };
+
+const char* kDescription = R"(Map two models onto each other through one layout.
+
+The layout is embedded into A and into B (same algorithm), the paths are
+smoothed, and every patch of A and its partner on B are mapped onto the same
+polygon; a point of A goes to the point of B with the same polygon
+coordinates. Landmarks map to landmarks, points on a layout edge to the same
+arc-length fraction of the partner path. Layout vertex i sits on line i of
+--landmarks-a / --landmarks-b, or on the nearest vertex of the layout's own
+vertex positions (--layout for A, --layout-b for B: a layout with the same
+faces but positions on B).
+
+Outputs in --out DIR (atomically):
+  map.txt             both directions, per vertex: face and barycentric coordinates (reloadable)
+  a_as_b.obj          B's connectivity on A's surface (B's vertices mapped to A)
+  b_as_a.obj          A's connectivity on B's surface
+  a_distortion.vtp    A with cell data area_ratio, conformal_ratio, symmetric_dirichlet, flipped (map A -> B)
+  b_distortion.vtp    the same for B -> A
+  paths_a.vtp, paths_b.vtp   the embedded layout on each model
+  report.json         flipped_triangles, distortion figures, embedding costs, time
+  with --preview: a_textured.glb, b_textured.glb (a checkerboard projected on A,
+  carried to B by the map) and preview.png (side by side; needs an X display)
+
+Exit codes: 0 ok, 1 usage error, 2 invalid input (unreadable meshes, landmark
+counts, genus, a layout that cannot be embedded, embeddings that do not
+match), 4 internal error.
+
+Example:
+  crossparam --layout S/sphere_f5120_fps_s1/layout_cube.obj S/sphere_f5120_fps_s1/target.obj \
+    S/ellipsoid_f8000_random_s2/target.obj --landmarks-a S/sphere_f5120_fps_s1/landmarks_cube.vts \
+    --landmarks-b S/ellipsoid_f8000_random_s2/landmarks_cube.vts --preview --out out/pair
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const auto t_start = apps::Clock::now();
+  CLI::App app{kDescription, "crossparam"};
+  std::vector<std::string> models;
+  std::string layout, layout_b, landmarks_a, landmarks_b, out_dir = "crossparam_out", algo = "bnb";
+  bool no_smooth = false, preview = false, quiet = false;
+  embed::EmbedSettings settings;
+  app.add_option("--layout", layout, "layout mesh (its vertex positions place the landmarks on A)")->required();
+  app.add_option("models", models, "A B: the two triangle meshes")->expected(2)->required();
+  app.add_option("--layout-b", layout_b, "the same layout with vertex positions on B");
+  app.add_option("--landmarks-a", landmarks_a, "landmark file for A (line i = vertex of layout vertex i)");
+  app.add_option("--landmarks-b", landmarks_b, "landmark file for B");
+  app.add_option("--algo", algo, "embedding algorithm: bnb, greedy, praun, kraevoy, schreiner")
+      ->check(CLI::IsMember({"bnb", "greedy", "praun", "kraevoy", "schreiner"}))
+      ->default_val("bnb");
+  app.add_option("--time-limit", settings.branch_and_bound.time_limit_s, "bnb: seconds per model")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--threads", settings.branch_and_bound.threads, "bnb: worker threads, 0 = all")
+      ->check(CLI::Range(0, 256));
+  app.add_flag("--no-smooth", no_smooth, "map through the shortest paths (default: smooth them first)");
+  app.add_flag("--preview", preview, "texture-transfer preview: a checkerboard from A carried to B");
+  app.add_option("--out", out_dir, "output directory")->default_val("crossparam_out");
+  app.add_flag("-q,--quiet", quiet, "print nothing but warnings and errors");
+  if (const auto exit_code = apps::parse_command_line(app, argc, argv)) return *exit_code;
+  settings.algorithm = *embed::parse_algorithm(algo);
+  auto say = [&](const std::string& what) {
+    if (!quiet) std::cerr << "[crossparam] " << what << " (" << apps::seconds_since(t_start) << " s)\n";
+  };
+
+  const auto out = apps::open_output(out_dir);
+  if (!out) return kUsage;
+
+  return apps::report_errors([&]() -> int {
+    apps::MappedModel a, b;
+    for (apps::MappedModel* m : {&a, &b}) {
+      const bool is_a = m == &a;
+      embed::ProblemOptions options;
+      options.target_path = m->target_path = is_a ? models[0] : models[1];
+      options.layout_path = is_a || layout_b.empty() ? layout : layout_b;
+      options.landmarks_path = is_a ? landmarks_a : landmarks_b;
+      m->problem = embed::load_problem(options);
+      for (const auto& w : m->problem.warnings) std::cerr << "warning: " << (is_a ? "A: " : "B: ") << w << '\n';
+      m->embedding = std::make_unique<embed::Embedding>(m->problem.layout, m->problem.target, m->problem.landmarks);
+      m->embedded = embed::run_embedding(*m->embedding, settings);
+      if (!m->embedded.complete || !embed::has_valid_patches(*m->embedding))
+        throw embed::InputError("cannot embed layout '" + options.layout_path + "' into '" + options.target_path +
+                                "' with " + algo);
+      m->network = embed::make_path_network(*m->embedding);
+      if (!no_smooth) m->smoothing = quad::smooth_paths(m->network);
+      say(std::string("embedded the layout into ") + (is_a ? "A" : "B") + ", cost " + std::to_string(m->embedded.cost));
+    }
+    if (a.problem.layout_topology.num_boundary_loops > 0)
+      throw embed::InputError("layout '" + layout + "' has a boundary: a disk layout maps only the region inside " +
+                              "it, and crossparam maps whole models (use closed layouts)");
+    if (a.problem.layout_flipped != b.problem.layout_flipped)
+      throw embed::InputError("the layout faces along A's surface but against B's (or the other way round): "
+                              "the two models are oriented differently");
+    const map::CrossParameterization m =
+        map::cross_parameterize(a.network, a.problem.target, b.network, b.problem.target);
+    say("mapped, " + std::to_string(m.distortion_a_to_b.flipped_count + m.distortion_b_to_a.flipped_count) +
+        " flipped triangles");
+
+    const auto& ma = a.problem.target;
+    const auto& mb = b.problem.target;
+    map::write_map(out->file("map.txt").string(), m, ma.num_faces(), mb.num_faces());
+    io::write_obj(out->file("a_as_b.obj").string(), io::remeshed_surface(ma, mb, m.b_to_a));
+    io::write_obj(out->file("b_as_a.obj").string(), io::remeshed_surface(mb, ma, m.a_to_b));
+    io::write_vtp(out->file("a_distortion.vtp").string(), io::distortion_surface(ma, m.distortion_a_to_b));
+    io::write_vtp(out->file("b_distortion.vtp").string(), io::distortion_surface(mb, m.distortion_b_to_a));
+    io::write_vtp(out->file("paths_a.vtp").string(), io::path_polylines(a.network), "layout_edge");
+    io::write_vtp(out->file("paths_b.vtp").string(), io::path_polylines(b.network), "layout_edge");
+    const bool rendered = preview && io::write_texture_preview(*out, ma, mb, m);
+
+    apps::Json report = apps::crossparam_report(m, a, b, algo, preview, rendered);
+    report["total_s"] = apps::seconds_since(t_start);
+    apps::write_json(out->file("report.json"), report);
+    out->commit();
+    if (!quiet)
+      std::cout << "crossparam: " << report["flipped_triangles"] << " flipped triangles, mean conformal ratio "
+                << m.distortion_a_to_b.mean_conformal_ratio << " (A -> B)\nwrote " << out_dir << "/\n";
+    if (report["flipped_triangles"].get<int>() > 0)
+      std::cerr << "warning: " << report["flipped_triangles"] << " triangles of the maps are flipped\n";
+    return kOk;
+  });
+}
