@@ -1,6 +1,6 @@
 #include "modes.hpp"
 
-#include "io/bounds_plot.hpp"
+#include "io/plots.hpp"
 
 #include "embed/greedy.hpp"
 #include "embed/run.hpp"

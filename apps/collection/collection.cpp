@@ -3,7 +3,7 @@
 
 #include "embed/errors.hpp"
 #include "io/atomic_output.hpp"
-#include "io/bounds_plot.hpp"
+#include "io/plots.hpp"
 
 #include <nlohmann/json.hpp>
 

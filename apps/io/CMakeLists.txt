@@ -3,7 +3,7 @@
 # the shared command line. Apps include it as "io/...".
 add_library(app_io
   atomic_output.cpp
-  bounds_plot.cpp
+  plots.cpp
   embedding_export.cpp
   checks.cpp
   vtk_writer.cpp

@@ -2,7 +2,7 @@
 // order is part of the format (ordered_json): tests and scripts read these.
 #include "io/report.hpp"
 
-#include "io/bounds_plot.hpp"
+#include "io/plots.hpp"
 
 #include <cmath>
 #include <fstream>

@@ -1,6 +1,6 @@
 #include "jitter_report.hpp"
 
-#include "io/bounds_plot.hpp"
+#include "io/plots.hpp"
 
 #include <cmath>
 #include <cstdio>

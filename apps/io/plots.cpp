@@ -1,4 +1,4 @@
-#include "io/bounds_plot.hpp"
+#include "io/plots.hpp"
 
 #include <vtkFreeTypeTools.h>
 #include <vtkImageData.h>
