@@ -4,6 +4,7 @@ add_library(quad
   src/tutte_map.cpp
   src/smoothing.cpp
   src/patch_parametrization.cpp
+  src/quad_layout_refinement.cpp
   src/quad_mesh.cpp
   src/quality.cpp
   src/quad_relaxation.cpp

@@ -68,6 +68,7 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
       }
     }
     maps.push_back(map_disk(mesh, patch_mesh.faces[rect.layout_face], loop, loop_uv));
+    uniform_weight_patches_ += maps.back().weights == DiskMapWeights::Uniform;
     if (maps.back().folded > 0)
       throw std::runtime_error("patch of layout face " + std::to_string(rect.layout_face) +
                                ": the map onto its rectangle folds " + std::to_string(maps.back().folded) +

@@ -1,17 +1,19 @@
 #pragma once
 // libquad: quad meshes whose base complex is exactly an embedded layout
-// (paper Sec. 5.3). Each patch is mapped onto a polygon (see
-// patch_parametrization.hpp), split into quadrilateral sub-patches, and a
-// regular grid per sub-patch is lifted back to the surface; the grids share
-// their boundary vertices, so the result is one conforming quad mesh.
+// (paper Sec. 5.3). Each patch gets an a x b rectangle (a, b: its quads per
+// side, equal on opposite sides and across every layout edge), the patches
+// are parametrized seamlessly onto their rectangles (layout edges free to
+// move, see seamless_parametrization.hpp), and the integer grid of every
+// rectangle is lifted to the surface; the grids share their boundary points,
+// so the result is one conforming quad mesh. Last, the points around poor
+// quads are relaxed on the surface (quad_relaxation.hpp).
 //
 // Interior layout vertices of valence 2 are not corners: the edges through
 // them form one side (a "chain"), so a face whose sides are subdivided (the
-// Bunny layout's twenty-gons) is still a quad. A pure quad layout, counted
-// in corners, is used as it is. Any other layout is first made into one by
-// splitting every n-gon into n quads around a centre point (corner, side
-// midpoint, centre, previous side midpoint), as one Catmull-Clark step
-// would: then every sub-patch is a quad and the counts stay consistent.
+// Bunny layout's twenty-gons) is still a quad. A layout with other faces is
+// first made into a quad layout on the surface: every n-gon split into n
+// quads around a centre point (quad_layout_refinement.hpp), as one
+// Catmull-Clark step would.
 #include "embed/path_network.hpp"
 
 #include <Eigen/Core>

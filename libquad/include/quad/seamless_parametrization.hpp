@@ -36,7 +36,7 @@ struct SeamlessSettings {
   double unit_length = 1;
   /// Mostly conformal, half per plane area: on the synthetic and shared
   /// layouts this gave the fewest inverted quads (docs/BENCHMARKS.md).
-  DistortionSettings solver{0.9, 0.5, 200, 1e-8, {}};
+  DistortionSettings solver{0.9, 0.5, 100, 1e-6, {}};
 };
 
 class SeamlessParametrization {
@@ -54,6 +54,8 @@ public:
   std::optional<SurfacePoint> lift(int patch, const Eigen::Vector2d& uv, int* hint = nullptr) const;
 
   const DistortionProblem& problem() const { return problem_; }
+  /// Patches whose start map needed uniform weights (the mean-value map folded).
+  int uniform_weight_patches() const { return uniform_weight_patches_; }
   const std::vector<Eigen::Vector2d>& variables() const { return x_; }
   /// Energy at the start and after every iteration (see DistortionResult).
   const std::vector<double>& energy() const { return energy_; }
@@ -78,6 +80,7 @@ private:
   DistortionProblem problem_;
   std::vector<Eigen::Vector2d> x_;
   std::vector<double> energy_;
+  int uniform_weight_patches_ = 0;
   std::vector<int> triangle_patch_;
   std::vector<int> triangle_face_;  ///< mesh face of each problem triangle
   /// Per triangle and corner k: the triangle across the edge opposite k (-1:
