@@ -189,6 +189,14 @@ Json quadmesh_report(const EmbeddingCli& cli, const embed::ProblemOptions& optio
                            {"uniform_weight_patches", quads.uniform_weight_patches},
                            {"dividing_edges_split", quads.dividing_edges_split},
                            {"notices", quads.notices}};
+  report["parametrization"] = {{"energy_start", quads.parametrization_energy[0]},
+                               {"energy_end", quads.parametrization_energy[1]},
+                               {"iterations", quads.parametrization_iterations}};
+  report["relaxation"] = {{"moves", quads.relaxation.moves},
+                          {"inverted_before", quads.relaxation.inverted_before},
+                          {"inverted_after", quads.relaxation.inverted_after},
+                          {"min_scaled_jacobian_before", quads.relaxation.min_scaled_jacobian_before},
+                          {"min_scaled_jacobian_after", quads.relaxation.min_scaled_jacobian_after}};
   Json embedding_json = {{"algorithm", cli.algorithm_name()},
                          {"cost", embedded.cost},
                          {"layout_flipped", problem.layout_flipped},

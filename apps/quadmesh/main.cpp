@@ -24,10 +24,15 @@ const char* kDescription = R"(Quad-remesh a triangle mesh along an embedded layo
 The layout (a polygon mesh whose vertices are landmarks) is embedded into the
 target as non-crossing shortest paths (as `embed` does; branch-and-bound by
 default), then the paths are smoothed (Praun 2001: each re-traced through the
-middle of its two patches, same homotopy class; --no-smooth keeps them). Each patch is mapped onto a polygon (mean-value Tutte map, certified
-injective with exact predicates) and resampled as a regular grid, so the
-quad mesh's base complex is exactly the layout. A layout with faces other
-than quads is first split: every n-gon into n quads around a centre point.
+middle of its two patches, same homotopy class; --no-smooth keeps them).
+Each patch gets an a x b rectangle and all patches are parametrized together
+and seamlessly: the layout edges may move across the surface, no triangle
+inverts, distortion (mostly angles) is minimized. The integer grid of every
+rectangle is lifted to the surface, so the quad mesh's base complex is
+exactly the layout; last, points around poor quads are relaxed on the
+surface (--no-relax keeps the grid as lifted). A layout with faces other
+than quads is first split on the surface: every n-gon into n quads around a
+centre point.
 Quads per layout edge come from --edge-length (default: the target's mean
 edge length) or --faces; opposite sides of every patch get equal counts.
 
@@ -61,6 +66,8 @@ int main(int argc, char** argv) {
   bool no_smooth = false;
   quad::SmoothingOptions smoothing;
   app.add_flag("--no-smooth", no_smooth, "keep the shortest paths (default: smooth them first, Praun 2001)");
+  bool no_relax = false;
+  app.add_flag("--no-relax", no_relax, "skip the final relaxation of the points around poor quads");
   app.add_option("--smooth-rounds", smoothing.rounds, "passes over all edges when smoothing")
       ->check(CLI::Range(1, 100))
       ->default_val(3);
@@ -115,6 +122,7 @@ int main(int argc, char** argv) {
     }
 
     const auto t_quad = apps::Clock::now();
+    quad_options.relax = !no_relax;
     const quad::QuadMeshResult quads = quad::make_quad_mesh(network, quad_options);
     const double quad_s = seconds_since(t_quad);
     for (const auto& n : quads.notices) std::cerr << "notice: " << n << '\n';

@@ -181,6 +181,11 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
   result.parametrization_energy = {seamless.energy().front(), seamless.energy().back()};
   result.parametrization_iterations = static_cast<int>(seamless.energy().size()) - 1;
   result.uniform_weight_patches = seamless.uniform_weight_patches();
+  if (!seamless.optimized())
+    result.notices.push_back("the parametrization was not optimized: " + std::to_string(seamless.problem().num_variables) +
+                             " variables, more than " + std::to_string(settings.max_variables) +
+                             " (the refined target has " + std::to_string(patch_mesh.mesh.num_faces()) +
+                             " triangles); the quads come from the Tutte maps onto the rectangles");
   auto rectangle_corner = [&](int f, int k) -> Eigen::Vector2d {
     const double a = result.patch_counts[f][0], b = result.patch_counts[f][1];
     const Eigen::Vector2d corner[4] = {{0, 0}, {a, 0}, {a, b}, {0, b}};
@@ -260,9 +265,21 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
       for (int k = 0; k < 4; ++k) ++edge_uses[std::minmax(q[k], q[(k + 1) % 4])];
     for (const auto& [edge, uses] : edge_uses)
       if (uses == 1) pinned[edge.first] = pinned[edge.second] = 1;
-    std::vector<char> in_surface(mesh.num_faces());
-    for (int f = 0; f < mesh.num_faces(); ++f) in_surface[f] = network.face_patch[f] >= 0;
-    result.relaxation = relax_quads(qm, mesh, in_surface, pinned);
+    // When the patches cover the target, project onto it with its
+    // refinement undone: the same surface, far fewer triangles (the
+    // penguin's embedding refines 6720 into 1.9 million), better normals.
+    const bool covers_all =
+        std::all_of(network.face_patch.begin(), network.face_patch.end(), [](int p) { return p >= 0; });
+    embed::RefinableMesh unrefined;
+    if (covers_all) {
+      unrefined = mesh;
+      while (unrefined.num_splits() > 0) unrefined.undo_split();
+    }
+    const embed::RefinableMesh& surface = covers_all ? unrefined : mesh;
+    std::vector<char> in_surface(surface.num_faces(), 1);
+    if (!covers_all)
+      for (int f = 0; f < mesh.num_faces(); ++f) in_surface[f] = network.face_patch[f] >= 0;
+    result.relaxation = relax_quads(qm, surface, in_surface, pinned);
   }
   return result;
 }

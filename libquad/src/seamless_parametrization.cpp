@@ -174,9 +174,14 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
     }
   }
 
+  if (problem_.num_variables > settings.max_variables) {
+    energy_ = {distortion_energy(problem_, x_, settings.solver)};
+    return;
+  }
   DistortionResult solved = minimize_distortion(problem_, x_, settings.solver);
   x_ = std::move(solved.x);
   energy_ = std::move(solved.energy);
+  optimized_ = true;
 }
 
 std::array<Eigen::Vector2d, 3> SeamlessParametrization::triangle_uv(int triangle) const {

@@ -71,9 +71,9 @@ struct QuadMeshResult {
   double edge_length = 0;  ///< the edge length the counts were chosen from
   int uniform_weight_patches = 0;  ///< patches whose mean-value map folded
   int dividing_edges_split = 0;
-  /// Quad layouts: the seamless parametrization's mean symmetric Dirichlet
-  /// energy (4 = isometric) at the start (Tutte onto the rectangles) and at
-  /// the end, and its Newton iterations. Zero for split layouts.
+  /// The seamless parametrization's mean distortion energy (4 = isometric,
+  /// distortion_solver.hpp) at the start (Tutte onto the rectangles) and at
+  /// the end, and its Newton iterations.
   std::array<double, 2> parametrization_energy{};
   int parametrization_iterations = 0;
   RelaxationResult relaxation;

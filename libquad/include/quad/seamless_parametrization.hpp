@@ -37,6 +37,10 @@ struct SeamlessSettings {
   /// Mostly conformal, half per plane area: on the synthetic and shared
   /// layouts this gave the fewest inverted quads (docs/BENCHMARKS.md).
   DistortionSettings solver{0.9, 0.5, 100, 1e-6, {}};
+  /// Larger problems keep the start: a sparse Cholesky factorization of
+  /// millions of variables (a target refined far below the quads) takes
+  /// gigabytes and minutes.
+  int max_variables = 400000;
 };
 
 class SeamlessParametrization {
@@ -54,6 +58,8 @@ public:
   std::optional<SurfacePoint> lift(int patch, const Eigen::Vector2d& uv, int* hint = nullptr) const;
 
   const DistortionProblem& problem() const { return problem_; }
+  /// Whether the distortion was minimized (see SeamlessSettings::max_variables).
+  bool optimized() const { return optimized_; }
   /// Patches whose start map needed uniform weights (the mean-value map folded).
   int uniform_weight_patches() const { return uniform_weight_patches_; }
   const std::vector<Eigen::Vector2d>& variables() const { return x_; }
@@ -81,6 +87,7 @@ private:
   std::vector<Eigen::Vector2d> x_;
   std::vector<double> energy_;
   int uniform_weight_patches_ = 0;
+  bool optimized_ = false;
   std::vector<int> triangle_patch_;
   std::vector<int> triangle_face_;  ///< mesh face of each problem triangle
   /// Per triangle and corner k: the triangle across the edge opposite k (-1:
