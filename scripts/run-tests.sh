@@ -11,5 +11,10 @@ if command -v npm >/dev/null && [ ! -d build/node_modules/gltf-validator ]; then
 fi
 scripts/build.sh build
 (cd build && ctest --output-on-failure -j "$(nproc)")
-scripts/build.sh build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLE_SANITIZE=ON
+# -O1 -g1 instead of RelWithDebInfo's -O2 -g: about half the compile time
+# under the sanitizers (libquad/src/quality.cpp 29.7 s -> 15.7 s), still with
+# file and line in their reports. The whole sanitizer build and run: 27 min
+# before, 11.6 min after (this script, 2 cores, release build up to date).
+scripts/build.sh build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLE_SANITIZE=ON \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
 (cd build-sanitize && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j "$(nproc)")

@@ -1,9 +1,10 @@
 #pragma once
-// A last, local clean-up of a quad mesh on its target: vertices near poor
-// quads move towards the mean of their neighbours, in the tangent plane,
-// and are projected back onto the surface. A move is kept only if it makes
-// no quad around the vertex worse than the worst one was and inverts none
-// that was not, so the mesh's worst quad never gets worse.
+// A last, local clean-up of a quad mesh on its target: points near poor
+// quads move, in the tangent plane, towards the mean of their neighbours or
+// down the gradient of a penalty on their quads' corners (the squared
+// shortfall of each corner's scaled Jacobian below a target), and are
+// projected back onto the surface. A move is kept only if it lowers that
+// penalty and inverts no quad that was not inverted.
 #include "quad/quad_mesh.hpp"
 
 #include "embed/refinable_mesh.hpp"
