@@ -47,6 +47,23 @@ PatchMesh make_patch_mesh(const embed::PathNetwork& network) {
   return pm;
 }
 
+std::vector<Eigen::Vector2d> place_on_polygon(const embed::RefinableMesh& mesh, const std::vector<int>& loop,
+                                              const std::vector<int>& corner_at,
+                                              const std::vector<Eigen::Vector2d>& polygon) {
+  const int n = static_cast<int>(loop.size()), m = static_cast<int>(corner_at.size());
+  std::vector<Eigen::Vector2d> uv(n);
+  for (int k = 0; k < m; ++k) {
+    const int begin = corner_at[k];
+    const int length = (corner_at[(k + 1) % m] - begin + n) % n;
+    std::vector<double> arc{0};
+    for (int i = 0; i < length; ++i)
+      arc.push_back(arc.back() + (mesh.position(loop[(begin + i + 1) % n]) - mesh.position(loop[(begin + i) % n])).norm());
+    const Eigen::Vector2d &c0 = polygon[k], &c1 = polygon[(k + 1) % m];
+    for (int i = 0; i < length; ++i) uv[(begin + i) % n] = c0 + (arc[i] / arc.back()) * (c1 - c0);
+  }
+  return uv;
+}
+
 std::vector<Eigen::Vector2d> regular_polygon(int n) {
   std::vector<Eigen::Vector2d> corners;
   for (int k = 0; k < n; ++k) {
@@ -66,21 +83,7 @@ PatchParametrization::PatchParametrization(const PatchMesh& patch_mesh, int layo
     throw std::invalid_argument("patch " + std::to_string(layout_face) + " has " +
                                 std::to_string(corner_index.size()) + " corners but the domain " +
                                 std::to_string(corners_.size()));
-  // Each side's vertices spaced by arc length between its corners.
-  std::vector<Eigen::Vector2d> loop_uv(loop.size());
-  const int n = static_cast<int>(corner_index.size());
-  const int num_boundary = static_cast<int>(loop.size());
-  for (int k = 0; k < n; ++k) {
-    const int begin = corner_index[k];
-    const int end = k + 1 < n ? corner_index[k + 1] : num_boundary;
-    std::vector<double> arc{0};
-    for (int i = begin; i < end; ++i) {
-      const int a = loop[i], b = loop[(i + 1) % num_boundary];
-      arc.push_back(arc.back() + (mesh.position(a) - mesh.position(b)).norm());
-    }
-    const Eigen::Vector2d &c0 = corners_[k], &c1 = corners_[(k + 1) % n];
-    for (int i = begin; i < end; ++i) loop_uv[i] = c0 + (arc[i - begin] / arc.back()) * (c1 - c0);
-  }
+  const std::vector<Eigen::Vector2d> loop_uv = place_on_polygon(mesh, loop, corner_index, corners_);
   map_ = map_disk(mesh, patch_mesh.faces[layout_face], loop, loop_uv);
   if (map_.folded > 0)
     throw std::runtime_error("patch of layout face " + std::to_string(layout_face) + ": the map onto its polygon folds " +

@@ -182,17 +182,9 @@ RefinedLayout refine_to_quads(const embed::PathNetwork& input) {
     for (size_t k = 0; k < hs.size(); ++k)
       if (detail::is_corner(layout, layout.from_vertex_handle(hs[k]))) corners.push_back(static_cast<int>(k));
     const int m = static_cast<int>(corners.size());
-    const auto polygon = regular_polygon(m);
-    std::vector<Eigen::Vector2d> loop_uv(loop.size());
-    for (int k = 0; k < m; ++k) {
-      const int begin = corner_index[corners[k]];
-      const int end = k + 1 < m ? corner_index[corners[k + 1]] : static_cast<int>(loop.size());
-      std::vector<double> arc{0};
-      for (int i = begin; i < end; ++i)
-        arc.push_back(arc.back() + (net.mesh.position(loop[(i + 1) % loop.size()]) - net.mesh.position(loop[i])).norm());
-      for (int i = begin; i < end; ++i)
-        loop_uv[i] = polygon[k] + (arc[i - begin] / arc.back()) * (polygon[(k + 1) % m] - polygon[k]);
-    }
+    std::vector<int> corner_at;
+    for (int k : corners) corner_at.push_back(corner_index[k]);
+    const std::vector<Eigen::Vector2d> loop_uv = place_on_polygon(net.mesh, loop, corner_at, regular_polygon(m));
     std::vector<int> faces;
     for (int t = 0; t < net.mesh.num_faces(); ++t)
       if (net.face_patch[t] == f) faces.push_back(t);

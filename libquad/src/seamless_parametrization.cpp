@@ -50,23 +50,19 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
     const RectanglePatch& rect = patches_[p];
     const auto& loop = patch_mesh.boundary[rect.layout_face];
     const int n = static_cast<int>(loop.size());
-    std::vector<Eigen::Vector2d> loop_uv(n);
     loop_side[p].assign(n, -1);
     for (int k = 0; k < 4; ++k) {
       const int begin = rect.loop_corner[k];
       const int length = (rect.loop_corner[(k + 1) % 4] - begin + n) % n;
-      std::vector<double> arc{0};
       for (int i = 0; i < length; ++i) {
-        const int a = loop[(begin + i) % n], b = loop[(begin + i + 1) % n];
-        arc.push_back(arc.back() + (mesh.position(b) - mesh.position(a)).norm());
-        side_of_edge[directed_edge_key(a, b)] = {p, k};
-      }
-      const Eigen::Vector2d c0 = rectangle_corner(rect, k), c1 = rectangle_corner(rect, k + 1);
-      for (int i = 0; i < length; ++i) {
-        loop_uv[(begin + i) % n] = c0 + (arc[i] / arc.back()) * (c1 - c0);
+        side_of_edge[directed_edge_key(loop[(begin + i) % n], loop[(begin + i + 1) % n])] = {p, k};
         if (i > 0) loop_side[p][(begin + i) % n] = k;
       }
     }
+    const std::vector<Eigen::Vector2d> loop_uv =
+        place_on_polygon(mesh, loop, {rect.loop_corner.begin(), rect.loop_corner.end()},
+                         {rectangle_corner(rect, 0), rectangle_corner(rect, 1), rectangle_corner(rect, 2),
+                          rectangle_corner(rect, 3)});
     maps.push_back(map_disk(mesh, patch_mesh.faces[rect.layout_face], loop, loop_uv));
     uniform_weight_patches_ += maps.back().weights == DiskMapWeights::Uniform;
     if (maps.back().folded > 0)

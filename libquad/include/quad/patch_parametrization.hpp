@@ -33,6 +33,13 @@ struct PatchMesh {
 /// @pre network.is_complete() and its patches valid.
 PatchMesh make_patch_mesh(const embed::PathNetwork& network);
 
+/// Positions of a patch's boundary loop on a convex polygon: corner k of
+/// `polygon` at loop position `corner_at[k]` (cyclically increasing), the
+/// loop vertices of each side between them spaced by arc length.
+std::vector<Eigen::Vector2d> place_on_polygon(const embed::RefinableMesh& mesh, const std::vector<int>& loop,
+                                              const std::vector<int>& corner_at,
+                                              const std::vector<Eigen::Vector2d>& polygon);
+
 /// The corners of the regular n-gon domain used for a face of degree n:
 /// unit circumradius, counter-clockwise, corner 0 at angle 0.
 std::vector<Eigen::Vector2d> regular_polygon(int n);
