@@ -265,21 +265,10 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
       for (int k = 0; k < 4; ++k) ++edge_uses[std::minmax(q[k], q[(k + 1) % 4])];
     for (const auto& [edge, uses] : edge_uses)
       if (uses == 1) pinned[edge.first] = pinned[edge.second] = 1;
-    // When the patches cover the target, project onto it with its
-    // refinement undone: the same surface, far fewer triangles (the
-    // penguin's embedding refines 6720 into 1.9 million), better normals.
-    const bool covers_all =
-        std::all_of(network.face_patch.begin(), network.face_patch.end(), [](int p) { return p >= 0; });
-    embed::RefinableMesh unrefined;
-    if (covers_all) {
-      unrefined = mesh;
-      while (unrefined.num_splits() > 0) unrefined.undo_split();
-    }
-    const embed::RefinableMesh& surface = covers_all ? unrefined : mesh;
-    std::vector<char> in_surface(surface.num_faces(), 1);
-    if (!covers_all)
-      for (int f = 0; f < mesh.num_faces(); ++f) in_surface[f] = network.face_patch[f] >= 0;
-    result.relaxation = relax_quads(qm, surface, in_surface, pinned);
+    const QuadSurface surface = quad_surface(mesh, network.face_patch);
+    std::vector<char> in_surface(surface.mesh.num_faces());
+    for (int f = 0; f < surface.mesh.num_faces(); ++f) in_surface[f] = surface.face_patch[f] >= 0;
+    result.relaxation = relax_quads(qm, surface.mesh, in_surface, pinned);
   }
   return result;
 }

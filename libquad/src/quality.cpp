@@ -61,20 +61,20 @@ std::vector<double> scaled_jacobians(const QuadMesh& mesh) {
   return result;
 }
 
+QuadSurface quad_surface(const embed::RefinableMesh& refined_target, const std::vector<int>& refined_face_patch) {
+  QuadSurface surface{refined_target, refined_face_patch};
+  if (std::all_of(refined_face_patch.begin(), refined_face_patch.end(), [](int p) { return p >= 0; })) {
+    while (surface.mesh.num_splits() > 0) surface.mesh.undo_split();
+    surface.face_patch.assign(surface.mesh.num_faces(), 0);
+  }
+  return surface;
+}
+
 QuadQuality measure_quality(const QuadMesh& mesh, int patch_count, const embed::RefinableMesh& refined_target,
                             const std::vector<int>& refined_face_patch) {
-  // When the patches cover the whole target, compare with the target before
-  // refinement (the same surface, undone split by split): the refinement's
-  // slivers slow every distance query (the penguin: 60 s).
-  const bool covers_all = std::all_of(refined_face_patch.begin(), refined_face_patch.end(), [](int p) { return p >= 0; });
-  embed::RefinableMesh unrefined;
-  if (covers_all) {
-    unrefined = refined_target;
-    while (unrefined.num_splits() > 0) unrefined.undo_split();
-  }
-  const embed::RefinableMesh& target = covers_all ? unrefined : refined_target;
-  const std::vector<int> all_faces(covers_all ? target.num_faces() : 0, 0);
-  const std::vector<int>& face_patch = covers_all ? all_faces : refined_face_patch;
+  const QuadSurface surface = quad_surface(refined_target, refined_face_patch);
+  const embed::RefinableMesh& target = surface.mesh;
+  const std::vector<int>& face_patch = surface.face_patch;
   QuadQuality q;
   q.quad_count = static_cast<int>(mesh.quads.size());
   q.patch_count = patch_count;

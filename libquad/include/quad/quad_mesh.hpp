@@ -85,6 +85,17 @@ struct QuadMeshResult {
 /// std::runtime_error if a patch cannot be mapped injectively.
 QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshOptions& options = {});
 
+/// The surface a quad mesh lies on: the refined target with the patch of
+/// each face (-1 outside a disk layout), or, when the patches cover it all,
+/// the target with its refinement undone, every face in (the same surface;
+/// the refinement's slivers slow every distance query, the penguin's
+/// embedding makes 1.9 million triangles of 6720).
+struct QuadSurface {
+  embed::RefinableMesh mesh;
+  std::vector<int> face_patch;  ///< >= 0: part of the surface
+};
+QuadSurface quad_surface(const embed::RefinableMesh& refined_target, const std::vector<int>& refined_face_patch);
+
 /// Quality figures of a quad mesh.
 struct QuadQuality {
   int quad_count = 0;
