@@ -35,16 +35,16 @@ double max_distance(const std::vector<Triangle>& triangles, const Tree& tree) {
 }  // namespace
 
 std::array<double, 4> corner_scaled_jacobians(const QuadMesh& mesh, int quad) {
+  // Each corner against the surface normal under it: on a curved surface a
+  // quad's mean normal can hide a corner that folds against its own normal
+  // (the independent check, scripts/bench, measures it so too).
   const auto& q = mesh.quads[quad];
-  Eigen::Vector3d n = Eigen::Vector3d::Zero();
-  for (int v : q) n += mesh.point_normals[v];
-  n.normalize();
   std::array<double, 4> corners;
   for (int k = 0; k < 4; ++k) {
     const Eigen::Vector3d& p = mesh.points[q[k]];
     const Eigen::Vector3d a = mesh.points[q[(k + 1) % 4]] - p, b = mesh.points[q[(k + 3) % 4]] - p;
     const double denom = a.norm() * b.norm();
-    corners[k] = denom > 0 ? a.cross(b).dot(n) / denom : 0.0;
+    corners[k] = denom > 0 ? a.cross(b).dot(mesh.point_normals[q[k]]) / denom : 0.0;
   }
   return corners;
 }

@@ -117,7 +117,7 @@ struct QuadQuality {
 };
 
 /// Scaled Jacobian of each quad: min over corners of
-/// ((e_next x e_prev) . n) / (|e_next| |e_prev|), n the mean target normal of its points.
+/// ((e_next x e_prev) . n) / (|e_next| |e_prev|), n the target normal under the corner.
 std::vector<double> scaled_jacobians(const QuadMesh& mesh);
 /// The same for one quad, and per corner.
 double scaled_jacobian(const QuadMesh& mesh, int quad);
