@@ -12,6 +12,9 @@
 #include "quad/seamless_parametrization.hpp"
 #include "test_util.hpp"
 
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Simple_cartesian.h>
 #include <catch2/catch.hpp>
 
@@ -151,9 +154,12 @@ double max_distance_to_target(const quad::QuadMesh& m, const RefinableMesh& targ
 
 /// Quads with a corner turning against the target: the corner's edges'
 /// cross product against the normal of the target triangle nearest to the
-/// corner (brute force, nothing shared with the library's quality code).
+/// corner (nothing shared with the library's quality code; CGAL's AABB tree
+/// finds the nearest triangle).
 int count_inverted_against_target(const quad::QuadMesh& m, const RefinableMesh& target) {
-  std::vector<K::Triangle_3> triangles;
+  using Triangles = std::vector<K::Triangle_3>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>>>;
+  Triangles triangles;
   std::vector<Eigen::Vector3d> normals;
   for (int f = 0; f < target.num_faces(); ++f) {
     const auto v = target.face_vertices(f);
@@ -161,22 +167,16 @@ int count_inverted_against_target(const quad::QuadMesh& m, const RefinableMesh& 
     triangles.emplace_back(K::Point_3(a.x(), a.y(), a.z()), K::Point_3(b.x(), b.y(), b.z()), K::Point_3(c.x(), c.y(), c.z()));
     normals.push_back((b - a).cross(c - a).normalized());
   }
+  const Tree tree(triangles.begin(), triangles.end());
   int inverted = 0;
   for (const auto& q : m.quads) {
     bool bad = false;
     for (int k = 0; k < 4; ++k) {
       const Eigen::Vector3d& x = m.points[q[k]];
-      size_t nearest = 0;
-      double best = std::numeric_limits<double>::infinity();
-      for (size_t t = 0; t < triangles.size(); ++t) {
-        const double d = CGAL::squared_distance(K::Point_3(x.x(), x.y(), x.z()), triangles[t]);
-        if (d < best) {
-          best = d;
-          nearest = t;
-        }
-      }
+      const auto nearest = tree.closest_point_and_primitive(K::Point_3(x.x(), x.y(), x.z())).second;
+      const Eigen::Vector3d& n = normals[static_cast<size_t>(nearest - triangles.begin())];
       const Eigen::Vector3d e_next = m.points[q[(k + 1) % 4]] - x, e_prev = m.points[q[(k + 3) % 4]] - x;
-      if (!(e_next.cross(e_prev).dot(normals[nearest]) > 0)) bad = true;
+      if (!(e_next.cross(e_prev).dot(n) > 0)) bad = true;
     }
     inverted += bad;
   }
@@ -535,4 +535,31 @@ TEST_CASE("smooth_paths then make_quad_mesh: no flipped quads on a bumpy shape",
   const auto quality = quad::measure_quality(r.mesh, 12, e.network.mesh, e.network.face_patch);
   REQUIRE(quality.flipped_quads == 0);
   REQUIRE(max_distance_to_target(r.mesh, e.embedding->mesh()) < 1e-6 * 3);
+}
+
+TEST_CASE("make_quad_mesh: the bundled hands, one quad patch per layout face and no inverted quads", "[quad][example]") {
+  const std::string dir = std::string(LE_SOURCE_DIR) + "/examples/hand/";
+  for (const auto& [mesh, landmarks] : {std::pair<std::string, std::string>{"hand.obj", ""},
+                                        {"hand_vulcan.obj", "hand_vulcan_landmarks.txt"}}) {
+    INFO(mesh);
+    ProblemOptions options;
+    options.target_path = dir + mesh;
+    options.layout_path = dir + "hand_layout.obj";
+    if (!landmarks.empty()) options.landmarks_path = dir + landmarks;
+    Problem problem = load_problem(options);
+    REQUIRE(!problem.layout_flipped);  // the script orients the layout outwards
+    REQUIRE(problem.layout.n_faces() == 78);
+    Embedding embedding(problem.layout, std::move(problem.target), problem.landmarks);
+    REQUIRE(embed_greedy(embedding, {GreedyAlgorithm::Kraevoy}).complete);
+    REQUIRE(check_patches(embedding, compute_patches(embedding)).empty());
+    const PathNetwork network = make_path_network(embedding);
+    const auto r = quad::make_quad_mesh(network);
+    REQUIRE(!r.layout.split);
+    check_structure(r, problem.layout, false);
+    REQUIRE(count_inverted_against_target(r.mesh, embedding.mesh()) == 0);
+    const auto quality = quad::measure_quality(r.mesh, 78, network.mesh, network.face_patch);
+    REQUIRE(quality.flipped_quads == 0);
+    REQUIRE(quality.degenerate_quads == 0);
+    REQUIRE(quality.mean_scaled_jacobian > 0.9);
+  }
 }
