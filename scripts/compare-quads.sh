@@ -63,3 +63,6 @@ run_case Spot "$alex/Spot/spot.obj" --layout "$alex/Spot/spot_layout.obj"
 objects=$data/github-odedstein-meshes/objects
 run_case fish examples/fish/fish.obj --layout examples/fish/fish_layout.obj
 run_case spot-control "$objects/spot/spot.obj" --layout "$objects/spot/spot_control_mesh.obj"
+run_case hand examples/hand/hand.obj --layout examples/hand/hand_layout.obj
+run_case hand-vulcan examples/hand/hand_vulcan.obj --layout examples/hand/hand_layout.obj \
+  --landmarks examples/hand/hand_vulcan_landmarks.txt

@@ -11,6 +11,7 @@ add_library(app_io
   obj_writer.cpp
   image.cpp
   render.cpp
+  view.cpp
   quad_export.cpp
   map_export.cpp
   report.cpp

@@ -190,9 +190,10 @@ void check_render_options(const std::string& prefix, const RenderOptions& option
                                 std::to_string(options.height) + " (need 1 to " +
                                 std::to_string(max_size) + " pixels each way)");
   }
-  if (!options.view_direction.allFinite() || !(options.view_direction.norm() > 0.0)) {
-    throw std::invalid_argument(prefix + "view direction " + format_point(options.view_direction) +
-                                " is not a finite non-zero vector");
+  for (const auto& [name, v] : {std::pair{"view direction", &options.view_direction}, {"up vector", &options.up}}) {
+    if (*v && (!(*v)->allFinite() || !((*v)->norm() > 0.0))) {
+      throw std::invalid_argument(prefix + name + " " + format_point(**v) + " is not a finite non-zero vector");
+    }
   }
   if (!is_unit_color(options.background)) {
     throw std::invalid_argument(prefix + "background colour components must be in [0, 1]");

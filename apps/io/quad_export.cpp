@@ -55,21 +55,45 @@ void write_quad_glb(const std::string& path, const quad::QuadMeshResult& r) {
   write_glb(path, triangles, lines);
 }
 
-/// The quad mesh coloured by patch with its edges drawn; it lies on the
-/// target, so drawing the target as well would only z-fight with it.
-void render_quads(const std::string& path, const quad::QuadMeshResult& r, const PolygonSurface& quads) {
+/// Quad edges between two sub-patches, and on the boundary: the base complex.
+std::vector<std::array<int, 2>> patch_boundaries(const quad::QuadMesh& mesh) {
+  std::map<std::pair<int, int>, std::vector<int>> quads_at_edge;
+  for (size_t i = 0; i < mesh.quads.size(); ++i) {
+    const auto& q = mesh.quads[i];
+    for (int k = 0; k < 4; ++k)
+      quads_at_edge[{std::min(q[k], q[(k + 1) % 4]), std::max(q[k], q[(k + 1) % 4])}].push_back(static_cast<int>(i));
+  }
+  std::vector<std::array<int, 2>> segments;
+  for (const auto& [edge, quads] : quads_at_edge)
+    if (quads.size() != 2 || mesh.quad_patch[quads[0]] != mesh.quad_patch[quads[1]])
+      segments.push_back({edge.first, edge.second});
+  return segments;
+}
+
+/// Two renders from the same camera: quads coloured by patch, and by
+/// scaled Jacobian; quad edges thin, patch boundaries wide. The quad mesh
+/// lies on the target, so drawing the target as well would only z-fight.
+void render_quads(const AtomicOutputDir& out, const quad::QuadMeshResult& r, const PolygonSurface& quads,
+                  const std::vector<double>& jacobians, const std::optional<Eigen::Vector3d>& up) {
   RenderLayer mesh;
   mesh.surface.points = quads.points;
   mesh.surface.polygons = quads.polygons;
-  mesh.labels = r.mesh.quad_patch;
   mesh.show_edges = true;
-  render_png(path, {mesh});
+  mesh.edge_color = {0.25f, 0.25f, 0.25f};
+  mesh.segments = patch_boundaries(r.mesh);
+  RenderOptions options;
+  options.up = up;
+  for (int patch : r.mesh.quad_patch) mesh.colors.push_back(label_color(patch));
+  render_png(out.file("quads.png").string(), {mesh}, options);
+  mesh.colors.clear();
+  for (double j : jacobians) mesh.colors.push_back(quality_color(j));
+  render_png(out.file("quads_quality.png").string(), {mesh}, options);
 }
 
 }  // namespace
 
 bool write_quad_files(const AtomicOutputDir& out, const quad::QuadMeshResult& r, const std::vector<double>& jacobians,
-                      const embed::PathNetwork& network) {
+                      const embed::PathNetwork& network, const std::optional<Eigen::Vector3d>& up) {
   const PolygonSurface surface = quad_surface(r, jacobians);
   write_obj(out.file("quads.obj").string(), surface);
   write_vtp(out.file("quads.vtp").string(), surface);
@@ -79,7 +103,7 @@ bool write_quad_files(const AtomicOutputDir& out, const quad::QuadMeshResult& r,
     std::cerr << "notice: no X display, quads.png not rendered (run under xvfb-run -a for it)\n";
     return false;
   }
-  render_quads(out.file("quads.png").string(), r, surface);
+  render_quads(out, r, surface, jacobians, up);
   return true;
 }
 

@@ -9,6 +9,7 @@
 #include "render_util.hpp"
 
 #include <vtkActor.h>
+#include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
@@ -51,13 +52,28 @@ void check_render_input(const std::string& path, const std::vector<RenderLayer>&
     const RenderLayer& layer = layers[l];
     const std::string layer_prefix = prefix + "layer " + std::to_string(l) + ": ";
     check_polygon_surface(layer_prefix, layer.surface);
-    if (!layer.labels.empty() && layer.labels.size() != layer.surface.polygons.size()) {
-      throw std::invalid_argument(layer_prefix + std::to_string(layer.labels.size()) +
-                                  " labels for " + std::to_string(layer.surface.polygons.size()) +
+    if (!layer.colors.empty() && layer.colors.size() != layer.surface.polygons.size()) {
+      throw std::invalid_argument(layer_prefix + std::to_string(layer.colors.size()) +
+                                  " colours for " + std::to_string(layer.surface.polygons.size()) +
                                   " polygons (need one per polygon, or none)");
     }
-    if (!is_unit_color(layer.color) || !is_unit_color(layer.edge_color)) {
+    const bool colors_ok = std::all_of(layer.colors.begin(), layer.colors.end(), is_unit_color);
+    if (!colors_ok || !is_unit_color(layer.color) || !is_unit_color(layer.edge_color) ||
+        !is_unit_color(layer.segment_color)) {
       throw std::invalid_argument(layer_prefix + "colour components must be in [0, 1]");
+    }
+    for (std::size_t i = 0; i < layer.segments.size(); ++i) {
+      for (int v : layer.segments[i]) {
+        if (v < 0 || static_cast<std::size_t>(v) >= layer.surface.points.size()) {
+          throw std::invalid_argument(layer_prefix + "segment " + std::to_string(i) + " references point " +
+                                      std::to_string(v) + " but there are " +
+                                      std::to_string(layer.surface.points.size()) + " points");
+        }
+      }
+    }
+    if (!(layer.line_width > 0.0f && layer.line_width <= 100.0f)) {
+      throw std::invalid_argument(layer_prefix + "line width " + std::to_string(layer.line_width) +
+                                  " is not in (0, 100]");
     }
     if (!(layer.opacity >= 0.0f && layer.opacity <= 1.0f)) {
       throw std::invalid_argument(layer_prefix + "opacity " + std::to_string(layer.opacity) +
@@ -74,15 +90,14 @@ vtkSmartPointer<vtkActor> make_actor(const RenderLayer& layer) {
   vtkSmartPointer<vtkPolyData> poly = make_polygon_polydata(layer.surface);
   vtkNew<vtkPolyDataMapper> mapper;
   mapper->SetInputData(poly);
-  if (!layer.labels.empty()) {
+  if (!layer.colors.empty()) {
     vtkNew<vtkUnsignedCharArray> colors;
     colors->SetName("colors");
     colors->SetNumberOfComponents(3);
-    colors->SetNumberOfTuples(static_cast<vtkIdType>(layer.labels.size()));
-    for (std::size_t i = 0; i < layer.labels.size(); ++i) {
-      const auto c = label_color(layer.labels[i]);
+    colors->SetNumberOfTuples(static_cast<vtkIdType>(layer.colors.size()));
+    for (std::size_t i = 0; i < layer.colors.size(); ++i) {
       for (int k = 0; k < 3; ++k) {
-        colors->SetTypedComponent(static_cast<vtkIdType>(i), k, to_byte(c[k]));
+        colors->SetTypedComponent(static_cast<vtkIdType>(i), k, to_byte(layer.colors[i][k]));
       }
     }
     poly->GetCellData()->SetScalars(colors);
@@ -92,8 +107,8 @@ vtkSmartPointer<vtkActor> make_actor(const RenderLayer& layer) {
   } else {
     mapper->ScalarVisibilityOff();
   }
-  // Layers drawn over the same surface (patches over a mesh, edges over
-  // faces) should not z-fight.
+  // Layers drawn over the same surface (patches over a mesh, edges and
+  // segments over faces) should not z-fight: polygons are pushed back.
   mapper->SetResolveCoincidentTopologyToPolygonOffset();
 
   auto actor = vtkSmartPointer<vtkActor>::New();
@@ -104,6 +119,33 @@ vtkSmartPointer<vtkActor> make_actor(const RenderLayer& layer) {
   property->SetEdgeVisibility(layer.show_edges ? 1 : 0);
   property->SetEdgeColor(layer.edge_color[0], layer.edge_color[1], layer.edge_color[2]);
   property->SetLineWidth(1.0f);
+  return actor;
+}
+
+/// The layer's segments as wide lines (null without segments).
+vtkSmartPointer<vtkActor> make_segment_actor(const RenderLayer& layer) {
+  if (layer.segments.empty()) return nullptr;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  for (const auto& p : layer.surface.points) points->InsertNextPoint(p.x(), p.y(), p.z());
+  vtkNew<vtkCellArray> lines;
+  for (const auto& s : layer.segments) {
+    const vtkIdType ids[2] = {s[0], s[1]};
+    lines->InsertNextCell(2, ids);
+  }
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(points);
+  poly->SetLines(lines);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(poly);
+  mapper->ScalarVisibilityOff();
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  vtkProperty* property = actor->GetProperty();
+  property->SetColor(layer.segment_color[0], layer.segment_color[1], layer.segment_color[2]);
+  property->SetOpacity(layer.opacity);
+  property->SetLineWidth(layer.line_width);
+  property->LightingOff();
   return actor;
 }
 
@@ -167,16 +209,18 @@ void render_png(const std::string& path, const std::vector<RenderLayer>& layers,
   vtkNew<vtkRenderer> renderer;
   renderer->SetBackground(options.background[0], options.background[1], options.background[2]);
   bool translucent = false;
+  std::vector<Eigen::Vector3d> all_points;
   for (const RenderLayer& layer : layers) {
     renderer->AddActor(make_actor(layer));
+    if (auto segments = make_segment_actor(layer)) renderer->AddActor(segments);
     translucent = translucent || layer.opacity < 1.0f;
+    all_points.insert(all_points.end(), layer.surface.points.begin(), layer.surface.points.end());
   }
   if (translucent) {
     renderer->SetUseDepthPeeling(1);
     renderer->SetMaximumNumberOfPeels(8);
   }
-  // The camera looks along view_direction at the bounds of all layers.
-  render_util::aim_camera(renderer, options.view_direction);
+  render_util::aim_camera(renderer, default_view(all_points, options.view_direction, options.up));
 
   render_util::OffscreenWindow window("render_png: cannot render '" + path + "'", x_display.get(),
                                       options.width, options.height, translucent);
@@ -230,7 +274,7 @@ void render_textured_png(const std::string& path, const std::vector<TexturedSurf
     // In the window before the camera is aimed, so that ResetCamera knows
     // the viewport's aspect ratio.
     window.get()->AddRenderer(renderer);
-    render_util::aim_camera(renderer, options.view_direction);
+    render_util::aim_camera(renderer, default_view(surfaces[i].points, options.view_direction, options.up));
     renderers.push_back(renderer);
   }
   const vtkSmartPointer<vtkImageData> pixels = window.render_rgb();

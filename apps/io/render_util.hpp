@@ -63,24 +63,21 @@ private:
 
 using writer_util::ErrorMessages;
 
-/// Points the renderer's camera along `view_direction` (finite, non-zero) at
-/// everything the renderer shows. For a renderer that is one viewport of a
-/// window, add it to the window (with its size set) first, so that the
-/// viewport's aspect ratio is known.
-inline void aim_camera(vtkRenderer* renderer, const Eigen::Vector3d& view_direction) {
+/// Points the renderer's camera along view.direction, with view.up up in
+/// the image, at everything the renderer shows. For a renderer that is one
+/// viewport of a window, add it to the window (with its size set) first, so
+/// that the viewport's aspect ratio is known.
+inline void aim_camera(vtkRenderer* renderer, const View& view) {
   // ResetCamera keeps the direction and moves the camera back until the
   // bounds of all visible props are in view.
-  const Eigen::Vector3d d = view_direction.normalized();
-  const Eigen::Vector3d up = std::abs(d.y()) < 0.95 ? Eigen::Vector3d(0.0, 1.0, 0.0)
-                                                    : Eigen::Vector3d(0.0, 0.0, 1.0);
   vtkCamera* camera = renderer->GetActiveCamera();
   camera->SetFocalPoint(0.0, 0.0, 0.0);
-  camera->SetPosition(-d.x(), -d.y(), -d.z());
-  camera->SetViewUp(up.x(), up.y(), up.z());
+  camera->SetPosition(-view.direction.x(), -view.direction.y(), -view.direction.z());
+  camera->SetViewUp(view.up.x(), view.up.y(), view.up.z());
   camera->OrthogonalizeViewUp();
   renderer->ResetCamera();
   // ResetCamera fits the bounding sphere, which a shape fills only partly.
-  camera->Zoom(1.4);
+  camera->Zoom(1.2);
 }
 
 /// An offscreen render window on a display from XConnection. Failures throw

@@ -41,8 +41,11 @@ Outputs in --out DIR (written atomically: all or nothing):
   quads.vtp      the quad mesh with cell data "patch", "layout_face", "scaled_jacobian" (ParaView)
   quads.glb      the quad mesh coloured by patch, quad edges as lines (Blender, web viewers)
   paths.vtp      the embedded layout edges on the target
-  quads.png      render of the quad mesh by patch, edges drawn (needs an X display,
-                 e.g. xvfb-run -a quadmesh ...; skipped with a notice otherwise)
+  quads.png      render of the quad mesh by patch, patch boundaries drawn wide
+  quads_quality.png  the same view coloured by scaled Jacobian (green 1, yellow 0.5,
+                 orange 0, red inverted); both renders need an X display (e.g.
+                 xvfb-run -a quadmesh ...; skipped with a notice otherwise) and show
+                 the model upright: --up, or the principal axis nearest the file's +Y
   report.json    quad_count, patch_count, min_scaled_jacobian, flipped_quads,
                  Hausdorff distance, valences, embedding figures, timings
 
@@ -76,7 +79,19 @@ int main(int argc, char** argv) {
                                     "target quad edge length in model units (default: mean target edge length)");
   app.add_option("--faces", quad_options.faces, "approximate number of quads instead of --edge-length")
       ->excludes(length_opt);
+  std::vector<double> up;
+  app.add_option("--up", up, "up direction of the renders, X,Y,Z (default: from the principal axes)")
+      ->delimiter(',')
+      ->expected(3);
   if (const auto exit_code = apps::parse_command_line(app, argc, argv)) return *exit_code;
+  std::optional<Eigen::Vector3d> up_vector;
+  if (!up.empty()) {
+    up_vector = Eigen::Vector3d(up[0], up[1], up[2]);
+    if (!up_vector->allFinite() || !(up_vector->norm() > 0)) {
+      std::cerr << "error: --up must be a finite non-zero vector X,Y,Z\n";
+      return kInvalidInput;
+    }
+  }
   if (length_opt->count() > 0 && !(quad_options.edge_length > 0 && std::isfinite(quad_options.edge_length))) {
     std::cerr << "error: --edge-length must be a positive length, got " << quad_options.edge_length << '\n';
     return kInvalidInput;
@@ -138,7 +153,7 @@ int main(int argc, char** argv) {
     stage("measured quality", quality_s);
 
     const auto t_write = apps::Clock::now();
-    const bool rendered = io::write_quad_files(*out, quads, jacobians, network);
+    const bool rendered = io::write_quad_files(*out, quads, jacobians, network, up_vector);
 
     apps::Json report = apps::quadmesh_report(cli, *options, problem, settings, embedded, quad_options, quads,
                                               quality, smoothing, smoothed, rendered);

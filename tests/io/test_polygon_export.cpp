@@ -118,13 +118,13 @@ RenderLayer triangle_layer() {
   return layer;
 }
 
-/// A 2 x 1 quad mesh in front of the triangle (z = 0.5), labels 0 and 1, edges shown.
+/// A 2 x 1 quad mesh in front of the triangle (z = 0.5), in the colours of labels 0 and 1, edges shown.
 RenderLayer quad_layer() {
   RenderLayer layer;
   layer.surface.points = {{-1.0, -0.5, 0.5}, {0.0, -0.5, 0.5}, {1.0, -0.5, 0.5},
                           {-1.0, 0.5, 0.5},  {0.0, 0.5, 0.5},  {1.0, 0.5, 0.5}};
   layer.surface.polygons = {{0, 1, 4, 3}, {1, 2, 5, 4}};
-  layer.labels = {0, 1};
+  layer.colors = {io::label_color(0), io::label_color(1)};
   layer.show_edges = true;
   layer.edge_color = {0.0f, 0.0f, 0.0f};
   return layer;
@@ -380,10 +380,17 @@ TEST_CASE("render_png: bad layers and options throw invalid_argument", "[render]
   };
   const std::string prefix = "render_png('" + path + "'): ";
 
-  auto labels = quad_layer();
-  labels.labels.push_back(2);
-  CHECK_THAT(message({triangle_layer(), labels}, {}),
-             Catch::StartsWith(prefix + "layer 1: 3 labels for 2 polygons"));
+  auto colors = quad_layer();
+  colors.colors.push_back(io::label_color(2));
+  CHECK_THAT(message({triangle_layer(), colors}, {}),
+             Catch::StartsWith(prefix + "layer 1: 3 colours for 2 polygons"));
+
+  auto segment = quad_layer();
+  segment.segments = {{0, 6}};
+  CHECK_THAT(message({segment}, {}), Catch::StartsWith(prefix + "layer 0: segment 0 references point 6"));
+  auto width = quad_layer();
+  width.line_width = 0;
+  CHECK_THAT(message({width}, {}), Catch::StartsWith(prefix + "layer 0: line width"));
 
   auto index = triangle_layer();
   index.surface.polygons[0][1] = 3;
@@ -405,6 +412,9 @@ TEST_CASE("render_png: bad layers and options throw invalid_argument", "[render]
   RenderOptions direction;
   direction.view_direction = Eigen::Vector3d::Zero();
   CHECK_THAT(message({triangle_layer()}, direction), Catch::StartsWith(prefix + "view direction"));
+  RenderOptions up;
+  up.up = Eigen::Vector3d(0.0, std::nan(""), 0.0);
+  CHECK_THAT(message({triangle_layer()}, up), Catch::StartsWith(prefix + "up vector"));
 
   CHECK_FALSE(fs::exists(path));
 }
@@ -482,6 +492,71 @@ TEST_CASE("render_png: quad layer over a triangle layer gives a PNG of the reque
   CHECK(label0 > 100);
   CHECK(label1 > 100);
   CHECK(dark > 20);  // the quad edges
+}
+
+TEST_CASE("render_png: segments are drawn over the polygons, line_width wide", "[render]") {
+  if (!io::display_available()) {
+    WARN("no X display: render test skipped (ctest runs it again under xvfb-run)");
+    return;
+  }
+  TempDir dir;
+  const auto path = dir.file("segments.png");
+  RenderOptions options;
+  options.width = 160;
+  options.height = 120;
+  options.view_direction = {0.0, 0.0, -1.0};
+  options.up = Eigen::Vector3d(0.0, 1.0, 0.0);
+  auto count_blue = [&](float width) {
+    RenderLayer quads = quad_layer();
+    quads.segments = {{1, 4}};  // the edge between the two quads
+    quads.segment_color = {0.0f, 0.0f, 1.0f};
+    quads.line_width = width;
+    io::render_png(path, {quads}, options);
+    vtkNew<vtkPNGReader> reader;
+    reader->SetFileName(path.c_str());
+    reader->Update();
+    auto* pixels = vtkUnsignedCharArray::SafeDownCast(reader->GetOutput()->GetPointData()->GetScalars());
+    REQUIRE(pixels != nullptr);
+    int blue = 0;
+    for (vtkIdType i = 0; i < pixels->GetNumberOfTuples(); ++i) {
+      const unsigned char* p = pixels->GetPointer(0) + i * pixels->GetNumberOfComponents();
+      if (p[0] < 60 && p[1] < 60 && p[2] > 190) ++blue;
+    }
+    return blue;
+  };
+  const int thin = count_blue(1.0f), wide = count_blue(6.0f);
+  INFO("blue pixels: width 1 " << thin << ", width 6 " << wide);
+  CHECK(thin > 20);         // a vertical line across the quads' height
+  CHECK(wide > 4 * thin);   // and wider when asked
+}
+
+TEST_CASE("default_view: upright along the principal axis nearest +Y, broadside from +Z", "[render]") {
+  // A box 4 long (x), 2 high (y), 1 deep (z), at an offset.
+  std::vector<Eigen::Vector3d> box;
+  for (double x : {-2.0, 2.0})
+    for (double y : {-1.0, 1.0})
+      for (double z : {-0.5, 0.5}) box.push_back(Eigen::Vector3d(x, y, z) + Eigen::Vector3d(5, -3, 1));
+  const double lift = std::cos(20 * M_PI / 180);  // the image's up is +Y tilted back by the 20 degrees from above
+  const io::View v = io::default_view(box);
+  CHECK(v.up.dot(Eigen::Vector3d::UnitY()) == Approx(lift));
+  CHECK(std::abs(v.up.dot(Eigen::Vector3d::UnitY().cross(v.direction))) < 1e-9);  // in the plane of +Y and the view
+  CHECK(std::abs(v.direction.norm() - 1) < 1e-12);
+  CHECK(std::abs(v.up.dot(v.direction)) < 1e-12);
+  // Looks mostly along -Z (towards the widest side), 20 degrees downwards, turned 30 degrees.
+  CHECK(v.direction.dot(-Eigen::Vector3d::UnitZ()) == Approx(std::cos(20 * M_PI / 180) * std::cos(30 * M_PI / 180)));
+  CHECK(v.direction.dot(-Eigen::Vector3d::UnitY()) == Approx(std::sin(20 * M_PI / 180)));
+
+  // Standing on its end (the long axis along -Y in the file): up is +Y still.
+  std::vector<Eigen::Vector3d> tall;
+  for (const auto& p : box) tall.push_back({p.y(), -p.x(), p.z()});
+  CHECK(io::default_view(tall).up.dot(Eigen::Vector3d::UnitY()) == Approx(lift));
+
+  // A given up is kept; a direction along up gets another up, across the view.
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  CHECK(io::default_view(box, {}, z).up.dot(z) == Approx(lift));
+  const io::View along = io::default_view(box, Eigen::Vector3d(0, 2, 0), Eigen::Vector3d(0, 1, 0));
+  CHECK(std::abs(along.up.dot(along.direction)) < 1e-12);
+  CHECK(std::abs(along.up.norm() - 1) < 1e-12);
 }
 
 TEST_CASE("render_png: unwritable path throws runtime_error naming the path", "[render]") {
