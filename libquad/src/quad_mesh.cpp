@@ -256,6 +256,10 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
       }
   }
 
+  const QuadSurface surface = quad_surface(mesh, network.face_patch);
+  std::vector<char> in_surface(surface.mesh.num_faces());
+  for (int f = 0; f < surface.mesh.num_faces(); ++f) in_surface[f] = surface.face_patch[f] >= 0;
+  assign_surface_normals(qm, surface.mesh, in_surface);
   if (options.relax) {
     std::vector<char> pinned(qm.points.size(), 0);
     for (int p : qm.node_points)
@@ -265,9 +269,6 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
       for (int k = 0; k < 4; ++k) ++edge_uses[std::minmax(q[k], q[(k + 1) % 4])];
     for (const auto& [edge, uses] : edge_uses)
       if (uses == 1) pinned[edge.first] = pinned[edge.second] = 1;
-    const QuadSurface surface = quad_surface(mesh, network.face_patch);
-    std::vector<char> in_surface(surface.mesh.num_faces());
-    for (int f = 0; f < surface.mesh.num_faces(); ++f) in_surface[f] = surface.face_patch[f] >= 0;
     result.relaxation = relax_quads(qm, surface.mesh, in_surface, pinned);
   }
   return result;

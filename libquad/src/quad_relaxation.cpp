@@ -63,6 +63,12 @@ private:
 
 }  // namespace
 
+void assign_surface_normals(QuadMesh& mesh, const embed::RefinableMesh& surface_mesh,
+                            const std::vector<char>& face_in_surface) {
+  const Surface surface(surface_mesh, face_in_surface);
+  for (size_t v = 0; v < mesh.points.size(); ++v) mesh.point_normals[v] = surface.project(mesh.points[v]).second;
+}
+
 RelaxationResult relax_quads(QuadMesh& mesh, const embed::RefinableMesh& surface_mesh,
                              const std::vector<char>& face_in_surface, const std::vector<char>& pinned,
                              const RelaxationOptions& options) {

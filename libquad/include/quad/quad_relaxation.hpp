@@ -23,6 +23,12 @@ struct RelaxationOptions {
   int rings = 2;
 };
 
+/// Sets every point's normal to the surface's normal at its closest point,
+/// interpolated from the vertex normals there (the mesh's points lie on
+/// the surface; a lifted point's own triangle, of a finely refined target,
+/// has a flat normal that can turn far from the smooth one).
+void assign_surface_normals(QuadMesh& mesh, const embed::RefinableMesh& surface, const std::vector<char>& face_in_surface);
+
 /// Relaxes `mesh` on the surface made of `surface`'s faces whose entry in
 /// `face_in_surface` is nonzero. Points marked in `pinned` (layout nodes,
 /// the boundary of a disk layout) do not move.
