@@ -17,6 +17,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
+#include <iostream>
+
 int main(int argc, char** argv) {
   CLI::App app{"Runs the embedding benchmark suite and prints one row per case (and algorithm).", "embed-bench"};
   std::string data = "../shared/data", filter, mode = "greedy", plot;
@@ -43,10 +46,20 @@ int main(int argc, char** argv) {
       ->default_val("mixed");
   CLI11_PARSE(app, argc, argv);
   bnb.priority = *embed::parse_priority(priority);
+  // Without its data the suite would shrink to the synthetic spheres, a
+  // table that looks complete.
+  if (!std::filesystem::is_directory(data)) {
+    std::cerr << "error: data folder '" << data << "' not found (--data; see docs/DATA.md)\n";
+    return 2;
+  }
 
   std::vector<bench::Case> cases;
   for (auto& c : bench::suite(data))
     if (filter.empty() || c.name.find(filter) != std::string::npos) cases.push_back(std::move(c));
+  if (cases.empty() && mode != "map") {
+    std::cerr << "error: no case of the suite matches --filter '" << filter << "'\n";
+    return 2;
+  }
   if (mode == "greedy") bench::run_greedy(cases, algo_names);
   else if (mode == "bnb") bench::run_bnb(cases, bnb);
   else if (mode == "quad") bench::run_quad(cases, embed_algo, bnb.time_limit_s);

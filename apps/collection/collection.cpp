@@ -109,6 +109,15 @@ std::string first_error_line(const fs::path& log) {
   return {};
 }
 
+/// The log's last non-empty line (embed's latest progress line while it runs).
+std::string last_line(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return last;
+}
+
 void write_job_status(const std::string& out_dir, const std::string& name, const JobStatus& status) {
   Json j = {{"name", name},
             {"status", to_string(status.outcome)},
@@ -143,6 +152,7 @@ struct RunningJob {
   Clock::time_point start;
   std::string inputs;  ///< fingerprint when it started
   bool killed = false;
+  std::string last_progress;  ///< the log line last passed to on_progress
 };
 
 /// Starts `argv` with stdout and stderr into `log`; the child dies with us.
@@ -322,6 +332,7 @@ int run_collection(const std::vector<CollectionModel>& models, const CollectionS
 
   std::vector<RunningJob> running;
   std::size_t next = 0;
+  auto last_progress = Clock::now();
   while (next < todo.size() || !running.empty()) {
     while (next < todo.size() && static_cast<int>(running.size()) < std::max(1, settings.jobs)) {
       const std::size_t m = todo[next++];
@@ -345,9 +356,9 @@ int run_collection(const std::vector<CollectionModel>& models, const CollectionS
       const std::vector<std::string> argv = {
           settings.embed_exe, "--layout", settings.layout_path, "--landmarks", model.landmarks_path, model.mesh_path,
           "--out", (fs::path(settings.out_dir) / "models" / model.name).string(), "--time-limit", time_limit.str(),
-          "--gap", gap.str(), "--threads", std::to_string(settings.threads_per_job), "--quiet"};
+          "--gap", gap.str(), "--threads", std::to_string(settings.threads_per_job)};
       running.push_back(
-          {spawn(argv, fs::path(settings.out_dir) / "logs" / (model.name + ".log")), m, Clock::now(), inputs});
+          {spawn(argv, fs::path(settings.out_dir) / "logs" / (model.name + ".log")), m, Clock::now(), inputs, false, {}});
     }
     // Poll: children end on their own, or are killed past the hard limit.
     bool reaped = false;
@@ -378,6 +389,15 @@ int run_collection(const std::vector<CollectionModel>& models, const CollectionS
         it->killed = true;
       }
       ++it;
+    }
+    if (settings.on_progress && std::chrono::duration<double>(Clock::now() - last_progress).count() >=
+                                    settings.progress_interval_s) {
+      last_progress = Clock::now();
+      for (RunningJob& job : running) {
+        const std::string line = last_line(fs::path(settings.out_dir) / "logs" / (models[job.model].name + ".log"));
+        if (!line.empty() && line != job.last_progress) settings.on_progress(models[job.model], line);
+        job.last_progress = line;
+      }
     }
     if (!reaped && !running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }

@@ -67,6 +67,10 @@ struct CollectionSettings {
   std::vector<std::string> only;
   /// Called from the calling thread after each job.
   std::function<void(const CollectionModel&, const JobStatus&, int done, int total)> on_finished;
+  /// Called about every `progress_interval_s` per running model with the
+  /// last line of its log (embed's progress: bounds, gap, queue), if new.
+  std::function<void(const CollectionModel&, const std::string& line)> on_progress;
+  double progress_interval_s = 10;
 };
 
 /// Runs the unfinished models' jobs (at most `jobs` processes at once). A

@@ -1,6 +1,7 @@
 // embed-collection: one template layout into every model of a collection,
 // one `embed` process per model, resumable, with a summary (paper Sec. 5.2).
 // Thin by design: parse, call the collection runner, report.
+#include "io/embedding_cli.hpp"
 #include "io/report_errors.hpp"
 
 #include "embed/errors.hpp"
@@ -35,7 +36,8 @@ ones that did not end "ok") and discards the partial outputs of unfinished ones.
 
 Outputs in --out DIR:
   models/NAME/       embed's outputs per model (report.json, paths.vtp, ...)
-  logs/NAME.log      its messages
+  logs/NAME.log      its messages, with a progress line every 5 s (bounds, gap, states);
+                     while models run, their latest line is shown every 10 s
   status/NAME.json   status: ok, no_embedding, failed, error, crashed, timeout; reason
   summary.csv, summary.json   per model: greedy costs, B&B cost, lower bound,
                      gap, proven, time to best, status and reason
@@ -73,9 +75,9 @@ int main(int argc, char** argv) {
   app.add_option("--landmarks-dir", landmarks_dir, "landmark files, one per model, named like the model")
       ->required();
   app.add_option("--models-dir", models_dir, "the models")->required();
-  app.add_option("--out", settings.out_dir, "output directory")->default_val("collection_out");
+  app.add_option("--out", settings.out_dir, "output directory (resumed if it holds an earlier run)")->required();
   app.add_option("--time-limit", settings.time_limit_s, "branch-and-bound time limit per model, seconds")
-      ->check(CLI::PositiveNumber)
+      ->check(apps::positive_seconds())
       ->default_val(300);
   app.add_option("--gap", settings.gap, "relative optimality gap")->check(CLI::Range(0.0, 1.0))->default_val(0.01);
   app.add_option("--jobs", settings.jobs, "models at once")->check(CLI::Range(1, 256))->default_val(1);
@@ -121,6 +123,10 @@ int main(int argc, char** argv) {
                                   int total) {
           std::cerr << '[' << done << '/' << total << "] " << m.name << ": " << collection::to_string(s.outcome)
                     << (s.reason.empty() ? "" : " (" + s.reason + ")") << ", " << s.wall_s << " s\n";
+        };
+      if (!quiet)
+        settings.on_progress = [](const collection::CollectionModel& m, const std::string& line) {
+          std::cerr << "  " << m.name << ": " << line << '\n';
         };
       const int ran = collection::run_collection(models, settings);
       if (!quiet) std::cerr << ran << " models run, " << (settings.only.empty() ? models.size() : settings.only.size()) - ran

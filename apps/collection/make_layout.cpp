@@ -63,8 +63,14 @@ int main(int argc, char** argv) {
     std::cerr << "error: --out '" << out_path << "' must name a file\n";
     return kUsage;
   }
-  const auto staged = apps::open_output(out.has_parent_path() ? out.parent_path().string() : ".");
-  if (!staged) return kUsage;
+  // One file beside whatever the folder holds: staged and merged in.
+  std::unique_ptr<io::AtomicOutputDir> staged;
+  try {
+    staged = std::make_unique<io::AtomicOutputDir>(out.has_parent_path() ? out.parent_path() : ".");
+  } catch (const std::exception& e) {
+    std::cerr << "error: cannot write to --out '" << out_path << "': " << e.what() << '\n';
+    return kUsage;
+  }
   return apps::report_errors([&]() -> int {
     const embed::PolygonSoup mesh = embed::read_polygon_soup(mesh_path);
     const embed::SurfaceTopology topology = embed::check_decimation_input(mesh);

@@ -47,9 +47,19 @@ Outputs in --out DIR (atomically):
   with --preview: a_textured.glb, b_textured.glb (a checkerboard projected on A,
   carried to B by the map) and preview.png (side by side; needs an X display)
 
+Both models, both landmark files and the layout are read and checked before
+any embedding starts. --out must be new, empty or written by crossparam
+before; its old contents are replaced whole (--force: whatever it holds).
+
+Branch-and-bound stops at --time-limit (default 30 s per model) or at the
+first Ctrl-C or SIGTERM, keeping each model's best embedding so far (a model
+not yet started gets its first greedy one); the map is then made from those
+("interrupted": true in report.json). Once both searches are over, or at a
+second signal, an interrupt aborts and writes nothing.
+
 Exit codes: 0 ok, 1 usage error, 2 invalid input (unreadable meshes, landmark
 counts, genus, a layout that cannot be embedded, embeddings that do not
-match), 4 internal error.
+match), 4 internal error, 130 (143 for SIGTERM) interrupted, outputs written.
 
 Example:
   crossparam --layout S/sphere_f5120_fps_s1/layout_cube.obj S/sphere_f5120_fps_s1/target.obj \
@@ -60,11 +70,12 @@ Example:
 }  // namespace
 
 int main(int argc, char** argv) {
+  const std::atomic<bool>& interrupted = io::handle_interrupts();
   const auto t_start = apps::Clock::now();
   CLI::App app{kDescription, "crossparam"};
   std::vector<std::string> models;
-  std::string layout, layout_b, landmarks_a, landmarks_b, out_dir = "crossparam_out", algo = "bnb";
-  bool no_smooth = false, preview = false, quiet = false;
+  std::string layout, layout_b, landmarks_a, landmarks_b, out_dir, algo = "bnb";
+  bool no_smooth = false, preview = false, quiet = false, force = false;
   embed::EmbedSettings settings;
   app.add_option("--layout", layout, "layout mesh (its vertex positions place the landmarks on A)")->required();
   app.add_option("models", models, "A B: the two triangle meshes")->expected(2)->required();
@@ -74,25 +85,29 @@ int main(int argc, char** argv) {
   app.add_option("--algo", algo, "embedding algorithm: bnb, greedy, praun, kraevoy, schreiner")
       ->check(CLI::IsMember({"bnb", "greedy", "praun", "kraevoy", "schreiner"}))
       ->default_val("bnb");
-  app.add_option("--time-limit", settings.branch_and_bound.time_limit_s, "bnb: seconds per model")
-      ->check(CLI::PositiveNumber);
+  app.add_option("--time-limit", settings.branch_and_bound.time_limit_s,
+                 "bnb: seconds per model (inf: none); Ctrl-C also stops the search, keeping the best so far")
+      ->check(apps::positive_seconds())
+      ->default_val(apps::kDefaultTimeLimitS);
   app.add_option("--threads", settings.branch_and_bound.threads, "bnb: worker threads, 0 = all")
       ->check(CLI::Range(0, 256));
   app.add_flag("--no-smooth", no_smooth, "map through the shortest paths (default: smooth them first)");
   app.add_flag("--preview", preview, "texture-transfer preview: a checkerboard from A carried to B");
-  app.add_option("--out", out_dir, "output directory")->default_val("crossparam_out");
+  apps::add_output_options(app, out_dir, force, "crossparam");
   app.add_flag("-q,--quiet", quiet, "print nothing but warnings and errors");
   if (const auto exit_code = apps::parse_command_line(app, argc, argv)) return *exit_code;
   settings.algorithm = *embed::parse_algorithm(algo);
+  settings.branch_and_bound.stop = &interrupted;
   auto say = [&](const std::string& what) {
     if (!quiet) std::cerr << "[crossparam] " << what << " (" << apps::seconds_since(t_start) << " s)\n";
   };
 
-  const auto out = apps::open_output(out_dir);
+  const auto out = apps::open_output(out_dir, "crossparam", force);
   if (!out) return kUsage;
 
   return apps::report_errors([&]() -> int {
     apps::MappedModel a, b;
+    // Every input is checked before the first (long) embedding.
     for (apps::MappedModel* m : {&a, &b}) {
       const bool is_a = m == &a;
       embed::ProblemOptions options;
@@ -101,14 +116,6 @@ int main(int argc, char** argv) {
       options.landmarks_path = is_a ? landmarks_a : landmarks_b;
       m->problem = embed::load_problem(options);
       for (const auto& w : m->problem.warnings) std::cerr << "warning: " << (is_a ? "A: " : "B: ") << w << '\n';
-      m->embedding = std::make_unique<embed::Embedding>(m->problem.layout, m->problem.target, m->problem.landmarks);
-      m->embedded = embed::run_embedding(*m->embedding, settings);
-      if (!m->embedded.complete || !embed::has_valid_patches(*m->embedding))
-        throw embed::InputError("cannot embed layout '" + options.layout_path + "' into '" + options.target_path +
-                                "' with " + algo);
-      m->network = embed::make_path_network(*m->embedding);
-      if (!no_smooth) m->smoothing = quad::smooth_paths(m->network);
-      say(std::string("embedded the layout into ") + (is_a ? "A" : "B") + ", cost " + std::to_string(m->embedded.cost));
     }
     if (a.problem.layout_topology.num_boundary_loops > 0)
       throw embed::InputError("layout '" + layout + "' has a boundary: a disk layout maps only the region inside " +
@@ -116,6 +123,22 @@ int main(int argc, char** argv) {
     if (a.problem.layout_flipped != b.problem.layout_flipped)
       throw embed::InputError("the layout faces along A's surface but against B's (or the other way round): "
                               "the two models are oriented differently");
+    for (apps::MappedModel* m : {&a, &b}) {
+      const bool is_a = m == &a;
+      m->embedding = std::make_unique<embed::Embedding>(m->problem.layout, m->problem.target, m->problem.landmarks);
+      m->embedded = embed::run_embedding(*m->embedding, settings);
+      if (!m->embedded.complete || !embed::has_valid_patches(*m->embedding))
+        throw embed::InputError("cannot embed layout '" + (is_a || layout_b.empty() ? layout : layout_b) +
+                                "' into '" + m->target_path + "' with " + algo + ": " +
+                                apps::incomplete_reason(m->embedded));
+      m->network = embed::make_path_network(*m->embedding);
+      if (!no_smooth) m->smoothing = quad::smooth_paths(m->network);
+      say(std::string("embedded the layout into ") + (is_a ? "A" : "B") + ", cost " + std::to_string(m->embedded.cost) +
+          (m->embedded.interrupted ? " (search interrupted)" : ""));
+    }
+    // Mapping has no partial result to keep.
+    io::abort_on_interrupt();
+    const bool was_interrupted = a.embedded.interrupted || b.embedded.interrupted;
     const map::CrossParameterization m =
         map::cross_parameterize(a.network, a.problem.target, b.network, b.problem.target);
     say("mapped, " + std::to_string(m.distortion_a_to_b.flipped_count + m.distortion_b_to_a.flipped_count) +
@@ -133,6 +156,7 @@ int main(int argc, char** argv) {
     const bool rendered = preview && io::write_texture_preview(*out, ma, mb, m);
 
     apps::Json report = apps::crossparam_report(m, a, b, algo, preview, rendered);
+    report["interrupted"] = was_interrupted;
     report["total_s"] = apps::seconds_since(t_start);
     apps::write_json(out->file("report.json"), report);
     out->commit();
@@ -141,6 +165,6 @@ int main(int argc, char** argv) {
                 << m.distortion_a_to_b.mean_conformal_ratio << " (A -> B)\nwrote " << out_dir << "/\n";
     if (report["flipped_triangles"].get<int>() > 0)
       std::cerr << "warning: " << report["flipped_triangles"] << " triangles of the maps are flipped\n";
-    return kOk;
+    return was_interrupted ? 128 + io::interrupt_signal() : kOk;
   });
 }

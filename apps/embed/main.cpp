@@ -43,14 +43,25 @@ Outputs in --out DIR (written atomically: all or nothing):
   patches.vtp      refined target, cell data "patch" (layout face, -1 = none)
   embedding.glb    target coloured by patch, paths as lines (Blender, web viewers)
   refined.obj      refined target mesh (original vertices keep their indices)
+  paths.png        render of the target coloured by patch (needs an X display,
+                   e.g. xvfb-run -a embed ...; skipped with a notice otherwise)
   embedding.txt    the embedding, loadable again (docs/FILE_FORMATS.md); the
                    shortest paths, before any --smooth
   report.json      inputs, settings, per-edge lengths (after --smooth), timings,
                    cost (of the shortest paths), bounds, smoothing lengths
   bounds.csv, bounds.png   (bnb) upper and lower bound over time
 
+--out must be new, empty or written by embed before; its old contents are
+replaced whole (--force: whatever it holds).
+
+Branch-and-bound stops at --time-limit (default 30 s) or at the first Ctrl-C
+or SIGTERM, and the outputs hold the best embedding found so far with its
+bounds ("interrupted": true in report.json); a second signal aborts and
+writes nothing.
+
 Exit codes: 0 ok, 1 usage error, 2 invalid input, 3 no complete embedding
-found (outputs are still written, with "complete": false), 4 internal error.
+found (outputs are still written, with "complete": false), 4 internal error,
+130 (143 for SIGTERM) interrupted, outputs written.
 
 Example:
   embed examples/fish/fish_layout.obj examples/fish/fish.obj --time-limit 30 --out out/fish
@@ -60,12 +71,14 @@ Example:
 
 int main(int argc, char** argv) {
   using apps::Json;
+  const std::atomic<bool>& interrupted = io::handle_interrupts();
   const auto t_start = apps::Clock::now();
   CLI::App app{kDescription, "embed"};
   apps::EmbeddingCli cli;
   cli.add_options(app);
-  std::string out_dir = "embed_out";
-  app.add_option("--out", out_dir, "output directory")->default_val("embed_out");
+  std::string out_dir;
+  bool force = false;
+  apps::add_output_options(app, out_dir, force, "embed");
   bool smooth = false;
   quad::SmoothingOptions smoothing;
   app.add_flag("--smooth", smooth, "smooth the paths afterwards (Praun 2001: re-traced through the middle of "
@@ -76,10 +89,10 @@ int main(int argc, char** argv) {
   if (const auto exit_code = apps::parse_command_line(app, argc, argv)) return *exit_code;
   const std::optional<embed::ProblemOptions> options = cli.problem_options();
   if (!options) return kUsage;
-  const embed::EmbedSettings settings = cli.embed_settings();
+  const embed::EmbedSettings settings = cli.embed_settings(&interrupted);
   const bool bnb = cli.algorithm_name() == "bnb";
 
-  const auto out = apps::open_output(out_dir);
+  const auto out = apps::open_output(out_dir, "embed", force);
   if (!out) return kUsage;
 
   return apps::report_errors([&]() -> int {
@@ -104,10 +117,12 @@ int main(int argc, char** argv) {
     io::write_vtp(out->file("patches.vtp").string(), surface, "patch");
     io::write_glb(out->file("embedding.glb").string(), surface, lines);
     io::write_obj(out->file("refined.obj").string(), surface);
+    const bool rendered = io::write_embedding_png(*out, "paths.png", network);
     embed::write_embedding(out->file("embedding.txt").string(), embedding);
     if (bnb) apps::write_bounds(*out, outcome, "branch-and-bound: " + problem.layout_soup.source);
     Json report = apps::embed_report(cli, *options, problem, settings, embedding, outcome, network, patch_problems,
                                      smoothing, smoothed);
+    report["rendered_png"] = rendered;
     report["timings"] = {{"load_s", load_s}, {"embed_s", outcome.seconds},
                          {"smooth_s", smoothed ? Json(smoothed->seconds) : Json(nullptr)},
                          {"write_s", apps::seconds_since(t_write)},
@@ -121,12 +136,12 @@ int main(int argc, char** argv) {
       if (report.contains("gap"))
         std::cout << ", lower bound " << report["lower_bound"].get<double>() << ", gap "
                   << 100 * report["gap"].get<double>() << "%" << (report["proven"].get<bool>() ? " (proven)" : "");
-      std::cout << ", " << outcome.seconds << " s\nwrote " << out_dir << "/\n";
+      std::cout << ", " << outcome.seconds << " s" << (outcome.interrupted ? " (interrupted)" : "") << "\nwrote "
+                << out_dir << "/\n";
     }
-    if (!outcome.complete) {
-      std::cerr << "error: " << apps::incomplete_reason(outcome) << '\n';
-      return kNoEmbedding;
-    }
+    if (!outcome.complete) std::cerr << "error: " << apps::incomplete_reason(outcome) << '\n';
+    if (outcome.interrupted) return 128 + io::interrupt_signal();
+    if (!outcome.complete) return kNoEmbedding;
     if (!patch_problems.empty()) {
       for (const auto& p : patch_problems) std::cerr << "internal error: " << p << '\n';
       return kInternal;

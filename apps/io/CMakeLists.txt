@@ -3,6 +3,7 @@
 # the shared command line. Apps include it as "io/...".
 add_library(app_io
   atomic_output.cpp
+  interrupt.cpp
   plots.cpp
   embedding_export.cpp
   checks.cpp

@@ -5,7 +5,9 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <mutex>
 #include <random>
+#include <set>
 #include <stdexcept>
 #include <system_error>
 #include <vector>
@@ -46,9 +48,29 @@ void require_directory_or_absent(const fs::path& destination) {
   }
 }
 
+/// The staging directories not yet committed or discarded; the mutex also
+/// spans each commit, so that an abort never interrupts one half-way.
+std::mutex& registry_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::set<fs::path>& registry() {
+  static std::set<fs::path> staged;
+  return staged;
+}
+
 }  // namespace
 
-AtomicOutputDir::AtomicOutputDir(fs::path destination) {
+void discard_uncommitted_outputs() noexcept {
+  std::lock_guard<std::mutex> lock(registry_mutex());
+  for (const fs::path& p : registry()) {
+    std::error_code ec;
+    fs::remove_all(p, ec);
+  }
+  registry().clear();
+}
+
+AtomicOutputDir::AtomicOutputDir(fs::path destination, Mode mode) : mode_(mode) {
   // Normalise so that "out/", "./out" and "." all have a usable file name.
   destination = fs::absolute(destination).lexically_normal();
   if (!destination.has_filename()) destination = destination.parent_path();
@@ -71,8 +93,10 @@ AtomicOutputDir::AtomicOutputDir(fs::path destination) {
   // staging directory is ours alone; retry on the unlikely collision.
   for (int attempt = 0; attempt < 100; ++attempt) {
     fs::path candidate = parent / (prefix + unique_suffix());
+    std::lock_guard<std::mutex> lock(registry_mutex());
     if (fs::create_directory(candidate)) {
       staging_ = std::move(candidate);
+      registry().insert(staging_);
       return;
     }
   }
@@ -81,8 +105,10 @@ AtomicOutputDir::AtomicOutputDir(fs::path destination) {
 
 AtomicOutputDir::~AtomicOutputDir() {
   if (committed_ || staging_.empty()) return;
+  std::lock_guard<std::mutex> lock(registry_mutex());
   std::error_code ec;
   fs::remove_all(staging_, ec);  // best effort; never throws
+  registry().erase(staging_);
 }
 
 fs::path AtomicOutputDir::file(const std::string& name) const {
@@ -99,8 +125,16 @@ fs::path AtomicOutputDir::file(const std::string& name) const {
 
 void AtomicOutputDir::commit() {
   if (committed_) return;
+  std::lock_guard<std::mutex> lock(registry_mutex());
+  if (!registry().count(staging_)) throw std::runtime_error("output for '" + destination_.string() + "' was discarded");
   require_directory_or_absent(destination_);
   fs::create_directories(destination_);
+  if (mode_ == Mode::Replace) {
+    std::vector<fs::path> old;
+    for (const fs::directory_entry& entry : fs::directory_iterator(destination_))
+      if (entry.path() != staging_) old.push_back(entry.path());
+    for (const fs::path& p : old) fs::remove_all(p);
+  }
 
   std::vector<fs::path> staged;
   for (const fs::directory_entry& entry : fs::directory_iterator(staging_)) {
@@ -113,6 +147,7 @@ void AtomicOutputDir::commit() {
     fs::rename(from, destination_ / from.filename());
   }
   committed_ = true;
+  registry().erase(staging_);
   std::error_code ec;
   fs::remove_all(staging_, ec);  // everything of value has been moved
 }

@@ -3,6 +3,7 @@
 // `quadmesh`, `jitter-experiment`): inputs, landmarks, orientation, algorithm and
 // branch-and-bound settings, the progress line and the output directory.
 #include "io/atomic_output.hpp"
+#include "io/interrupt.hpp"
 #include "embed/problem.hpp"
 #include "embed/run.hpp"
 
@@ -10,15 +11,42 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
 #include <memory>
 #include <optional>
-#include <cstdio>
-#include <iostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace apps {
+
+/// The branch-and-bound time limit of every app unless told otherwise: on
+/// the bundled fish the best embedding comes after about 1.5 s while the
+/// gap stalls near 5% for good, so without a limit the run would not end.
+constexpr double kDefaultTimeLimitS = 30;
+
+/// A positive number of seconds, or inf; the message says so (CLI11's own
+/// range check prints the largest double in full).
+inline CLI::Validator positive_seconds() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double x = 0;
+        std::size_t used = 0;
+        try {
+          x = std::stod(text, &used);
+        } catch (const std::exception&) {
+        }
+        if (used != text.size() || !(x > 0))
+          return "expected a positive number of seconds (or inf for no limit), got '" + text + "'";
+        return {};
+      },
+      "SECONDS>0");
+}
 
 class EmbeddingCli {
 public:
@@ -44,8 +72,11 @@ public:
     group->add_option("--gap", bnb.gap, "relative optimality gap for termination and pruning")
         ->check(CLI::Range(0.0, 1.0))
         ->default_val(0.01);
-    group->add_option("--time-limit", bnb.time_limit_s, "wall-clock limit in seconds (whole search)")
-        ->check(CLI::PositiveNumber);
+    group->add_option("--time-limit", bnb.time_limit_s,
+                      "wall-clock limit in seconds for the whole search, greedy start included (inf: none); "
+                      "Ctrl-C also stops it, keeping the best embedding so far")
+        ->check(positive_seconds())
+        ->default_val(kDefaultTimeLimitS);
     group->add_option("--threads", bnb.threads, "worker threads, 0 = all cores")->check(CLI::Range(0, 256))->default_val(0);
     group->add_flag("--no-greedy-init", no_greedy_init_, "start without a greedy incumbent");
     group->add_option("--priority", priority_,
@@ -80,9 +111,11 @@ public:
     return options;
   }
 
-  /// After parsing; the progress line goes to stderr unless --quiet.
-  embed::EmbedSettings embed_settings() const {
+  /// After parsing; the progress line goes to stderr unless --quiet. `stop`
+  /// (io::handle_interrupts()) ends the search early.
+  embed::EmbedSettings embed_settings(const std::atomic<bool>* stop = nullptr) const {
     embed::EmbedSettings s = settings_;
+    s.branch_and_bound.stop = stop;
     s.algorithm = *embed::parse_algorithm(algo_);
     auto& bnb = s.branch_and_bound;
     bnb.greedy_init = !no_greedy_init_;
@@ -113,8 +146,8 @@ public:
 
   static void print_progress(const embed::BranchAndBoundProgress& p, bool tty) {
     char line[200];
-    std::snprintf(line, sizeof(line), "[%7.1f s] UB %.6g  LB %.6g  gap %5.2f%%  queue %zu  %.0f nodes/s", p.elapsed_s,
-                  p.upper_bound, p.lower_bound, 100 * p.gap, p.queue_size, p.nodes_per_second);
+    std::snprintf(line, sizeof(line), "[%7.1f s] UB %.6g  LB %.6g  gap %5.2f%%  states %lld  queue %zu  %.0f nodes/s",
+                  p.elapsed_s, p.upper_bound, p.lower_bound, 100 * p.gap, p.nodes, p.queue_size, p.nodes_per_second);
     if (tty) std::cerr << '\r' << line << "\033[K" << std::flush;
     else std::cerr << line << '\n';
   }
@@ -128,12 +161,55 @@ private:
   bool no_greedy_init_ = false, no_hashing_ = false, no_delay_ = false;
 };
 
+/// The file that tells a result folder's tool; an app replaces only folders
+/// it wrote itself (or any, with --force).
+constexpr const char* kWrittenByFile = ".written-by";
+
+/// --out (required: results land only where asked) and --force.
+inline void add_output_options(CLI::App& app, std::string& out_dir, bool& force, const std::string& tool) {
+  app.add_option("--out", out_dir,
+                 "output directory: new, empty, or written by " + tool + " before (then replaced whole)")
+      ->required();
+  app.add_flag("--force", force, "replace --out whole even if it holds other files");
+}
+
 /// The output directory, staged before any work so that a bad --out fails
-/// at once; null (after an error line) if it cannot be created.
-inline std::unique_ptr<io::AtomicOutputDir> open_output(const std::string& out_dir) {
+/// at once; null (after an error line) if it cannot be created, or if it
+/// holds files that `tool` did not write and `force` is not set. The
+/// result replaces the folder's old contents whole.
+inline std::unique_ptr<io::AtomicOutputDir> open_output(const std::string& out_dir, const std::string& tool,
+                                                        bool force) {
+  namespace fs = std::filesystem;
   try {
     if (out_dir.empty()) throw std::runtime_error("empty path");
-    return std::make_unique<io::AtomicOutputDir>(out_dir);
+    const fs::path dir = fs::absolute(out_dir).lexically_normal();
+    std::error_code ec;
+    if (fs::is_directory(dir, ec)) {
+      std::vector<std::string> others;  // what a replace would delete, stale staging folders aside
+      for (const auto& entry : fs::directory_iterator(dir)) {
+        const std::string name = entry.path().filename().string();
+        if (name.rfind(".tmp-", 0) != 0 && name != kWrittenByFile) others.push_back(name);
+      }
+      std::string writer;
+      std::ifstream(dir / kWrittenByFile) >> writer;
+      const fs::path cwd = fs::current_path();
+      const auto rel = cwd.lexically_relative(dir);
+      if (!others.empty() && (rel.empty() || *rel.begin() != "..") )
+        throw std::runtime_error("it contains the current directory; give a folder of its own");
+      if (!others.empty() && fs::exists(dir / ".git"))
+        throw std::runtime_error("it is a git repository; give a folder of its own");
+      if (!others.empty() && writer != tool && !force) {
+        std::sort(others.begin(), others.end());
+        std::string listed = writer.empty() ? "" : "written by " + writer + ": ";
+        for (std::size_t i = 0; i < others.size() && i < 3; ++i) listed += (i ? ", " : "") + others[i];
+        if (others.size() > 3) listed += ", ...";
+        throw std::runtime_error("the folder holds files " + tool + " did not write (" + listed +
+                                 "); give a new or empty folder, or --force to replace it whole");
+      }
+    }
+    auto out = std::make_unique<io::AtomicOutputDir>(out_dir, io::AtomicOutputDir::Mode::Replace);
+    std::ofstream(out->file(kWrittenByFile)) << tool << '\n';
+    return out;
   } catch (const std::exception& e) {
     std::cerr << "error: cannot write to --out '" << out_dir << "': " << e.what() << '\n';
     return nullptr;

@@ -1,5 +1,8 @@
 #include "io/embedding_export.hpp"
 
+#include "io/render.hpp"
+
+#include <iostream>
 #include <unordered_map>
 
 namespace io {
@@ -31,6 +34,20 @@ LabeledPolylines path_polylines(const embed::PathNetwork& network) {
     lines.line_ids.push_back(static_cast<int>(l_e));
   }
   return lines;
+}
+
+bool write_embedding_png(const AtomicOutputDir& out, const std::string& name, const embed::PathNetwork& network) {
+  if (!display_available()) {
+    std::cerr << "notice: no X display, " << name << " not rendered (run under xvfb-run -a for it)\n";
+    return false;
+  }
+  const LabeledSurface surface = refined_surface(network);
+  RenderLayer layer;
+  layer.surface.points = surface.points;
+  for (const auto& t : surface.triangles) layer.surface.polygons.push_back({t[0], t[1], t[2]});
+  layer.labels = surface.face_labels;
+  render_png(out.file(name).string(), {layer});
+  return true;
 }
 
 }  // namespace io

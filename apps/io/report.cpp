@@ -5,7 +5,9 @@
 #include "io/plots.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <fstream>
+#include <sstream>
 #include <iostream>
 #include <stdexcept>
 
@@ -64,6 +66,7 @@ void add_bound_keys(Json& report, const embed::EmbedResult& r) {
   report["lower_bound"] = b.lower_bound;
   report["gap"] = b.gap;
   report["proven"] = b.proven;
+  report["interrupted"] = b.interrupted;
   report["time_to_best_s"] = b.time_to_best_s;
   report["nodes"] = b.nodes;
 }
@@ -86,6 +89,7 @@ std::string incomplete_reason(const embed::EmbedResult& r) {
   if (r.greedy)
     return "no complete embedding: " + std::to_string(r.missing_edges.size()) +
            " layout edges are blocked (try --algo bnb)";
+  if (r.interrupted) return "no complete embedding found before the interrupt";
   if (r.timed_out) return "no complete embedding found within the time limit";
   return "no insertion order gives a valid embedding (edges blocked, or the target boundary inside a layout "
          "face): check the landmarks and the layout's orientation";
@@ -209,16 +213,43 @@ Json quadmesh_report(const EmbeddingCli& cli, const embed::ProblemOptions& optio
   return report;
 }
 
-void print_quadmesh_summary(const quad::QuadQuality& quality, const std::string& out_dir, bool quiet) {
+std::string quad_request_summary(const embed::RefinableMesh& target, const quad::QuadMeshOptions& options) {
+  double area = 0, edges = 0;
+  for (int f = 0; f < target.num_faces(); ++f) area += 0.5 * target.face_area_normal(f).norm();
+  for (int e = 0; e < target.num_edges(); ++e) edges += target.edge_length(e);
+  if (options.faces > 0) return "quad meshing for about " + std::to_string(options.faces) + " quads (--faces)";
+  const bool given = options.edge_length > 0;
+  const double length = given ? options.edge_length : edges / std::max(1, target.num_edges());
+  std::ostringstream line;
+  line << "quad meshing at edge length " << length << (given ? " (--edge-length)" : " (the target's mean)")
+       << ", about " << std::llround(area / (length * length)) << " quads";
+  return line.str();
+}
+
+void print_quadmesh_summary(const quad::QuadQuality& quality, const std::vector<double>& jacobians,
+                            const embed::Problem& problem, const std::string& out_dir, bool quiet) {
   if (!quiet)
     std::cout << "quadmesh: " << quality.quad_count << " quads, " << quality.patch_count
               << " patches, min scaled Jacobian " << quality.min_scaled_jacobian << ", " << quality.flipped_quads
               << " flipped, Hausdorff " << quality.hausdorff_relative << " of the diagonal\nwrote " << out_dir
               << "/\n";
-  if (quality.flipped_quads > 0 || quality.degenerate_quads > 0)
-    std::cerr << "warning: " << quality.flipped_quads << " inverted and " << quality.degenerate_quads
-              << " degenerate quads (a corner turns against the surface: the layout's patches have reflex or "
-                 "needle corners there, or the quads are coarser than the surface's creases)\n";
+  if (quality.flipped_quads == 0 && quality.degenerate_quads == 0) return;
+  std::string first;
+  int listed = 0;
+  for (std::size_t q = 0; q < jacobians.size() && listed < 5; ++q)
+    if (!(jacobians[q] > 0)) first += (listed++ ? ", " : "") + std::to_string(q);
+  const double opposed = embed::opposed_area_fraction_as_used(problem);
+  std::ostringstream cause;
+  if (opposed > 0.5)
+    cause << "the layout is used against the target's orientation (" << std::lround(100 * opposed)
+          << "% of its face area faces against the normals" << (problem.layout_flipped ? ", after reversing it" : "")
+          << "): check --flip-layout / --keep-orientation";
+  else
+    cause << "a corner turns against the surface: the layout's patches have reflex or needle corners there, or "
+             "the quads are coarser than the surface's creases";
+  std::cerr << "warning: " << quality.flipped_quads << " inverted and " << quality.degenerate_quads
+            << " degenerate quads" << (first.empty() ? "" : " (first: quads " + first + " of quads.obj, 0-based)")
+            << "; likely cause: " << cause.str() << '\n';
 }
 
 namespace {

@@ -65,9 +65,16 @@ Json quadmesh_report(const EmbeddingCli& cli, const embed::ProblemOptions& optio
                      const quad::QuadQuality& quality, const quad::SmoothingOptions& smoothing,
                      const std::optional<quad::SmoothingResult>& smoothed, bool rendered);
 
+/// What quad meshing was asked for and about how many quads it makes
+/// (the target's area over the squared edge length), said before it starts.
+std::string quad_request_summary(const embed::RefinableMesh& target, const quad::QuadMeshOptions& options);
+
 /// `quadmesh`'s last lines: the quality figures (unless `quiet`) and a
-/// warning for inverted or degenerate quads.
-void print_quadmesh_summary(const quad::QuadQuality& quality, const std::string& out_dir, bool quiet);
+/// warning for inverted or degenerate quads naming the first few and the
+/// likely cause (a layout used against the target's orientation, else the
+/// patches' corners).
+void print_quadmesh_summary(const quad::QuadQuality& quality, const std::vector<double>& jacobians,
+                            const embed::Problem& problem, const std::string& out_dir, bool quiet);
 
 /// One of `crossparam`'s two models: its problem, embedding and path network.
 struct MappedModel {

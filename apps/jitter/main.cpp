@@ -51,14 +51,18 @@ Example:
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Many runs and no best-so-far to write: an interrupt aborts, leaving no staging folder.
+  io::handle_interrupts();
+  io::abort_on_interrupt();
   const auto t_start = apps::Clock::now();
   CLI::App app{kDescription, "jitter-experiment"};
   apps::EmbeddingCli cli;
   cli.add_options(app, /*with_algorithm=*/false);
   // Many B&B runs: a finite default keeps the experiment bounded.
   app.get_option("--time-limit")->default_val(10);
-  std::string out_dir = "jitter_out";
-  app.add_option("--out", out_dir, "output directory")->default_val("jitter_out");
+  std::string out_dir;
+  bool force = false;
+  apps::add_output_options(app, out_dir, force, "jitter-experiment");
   jitter::JitterOptions options;
   auto& walk = options.walk;
   app.add_option("--steps", walk.steps, "K: steps of the walk after the start")
@@ -89,7 +93,7 @@ int main(int argc, char** argv) {
                    p.run->cost, p.run->seconds);
     };
 
-  const auto out = apps::open_output(out_dir);
+  const auto out = apps::open_output(out_dir, "jitter-experiment", force);
   if (!out) return kUsage;
 
   return apps::report_errors([&]() -> int {

@@ -49,8 +49,17 @@ Outputs in --out DIR (written atomically: all or nothing):
   report.json    quad_count, patch_count, min_scaled_jacobian, flipped_quads,
                  Hausdorff distance, valences, embedding figures, timings
 
+--out must be new, empty or written by quadmesh before; its old contents
+are replaced whole (--force: whatever it holds).
+
+Branch-and-bound stops at --time-limit (default 30 s) or at the first Ctrl-C
+or SIGTERM; the quad mesh is then made from the best embedding so far
+("interrupted": true in report.json). Once the search is over, or at a
+second signal, an interrupt aborts and writes nothing.
+
 Exit codes: 0 ok, 1 usage error, 2 invalid input (including a layout that
-cannot be embedded, or --edge-length <= 0), 4 internal error.
+cannot be embedded, or --edge-length <= 0), 4 internal error, 130 (143 for
+SIGTERM) interrupted, outputs written.
 
 Example:
   quadmesh --layout examples/fish/fish_layout.obj examples/fish/fish.obj --time-limit 20 --out out/fish-quads
@@ -60,11 +69,13 @@ Example:
 
 int main(int argc, char** argv) {
   using apps::seconds_since;
+  const std::atomic<bool>& interrupted = io::handle_interrupts();
   const auto t_start = apps::Clock::now();
   CLI::App app{kDescription, "quadmesh"};
   apps::EmbeddingCli cli;
   cli.add_options(app);
-  std::string out_dir = "quadmesh_out";
+  std::string out_dir;
+  bool force = false;
   quad::QuadMeshOptions quad_options;
   bool no_smooth = false;
   quad::SmoothingOptions smoothing;
@@ -74,7 +85,7 @@ int main(int argc, char** argv) {
   app.add_option("--smooth-rounds", smoothing.rounds, "passes over all edges when smoothing")
       ->check(CLI::Range(1, 100))
       ->default_val(3);
-  app.add_option("--out", out_dir, "output directory")->default_val("quadmesh_out");
+  apps::add_output_options(app, out_dir, force, "quadmesh");
   auto* length_opt = app.add_option("--edge-length", quad_options.edge_length,
                                     "target quad edge length in model units (default: mean target edge length)");
   app.add_option("--faces", quad_options.faces, "approximate number of quads instead of --edge-length")
@@ -102,12 +113,12 @@ int main(int argc, char** argv) {
   }
   const std::optional<embed::ProblemOptions> options = cli.problem_options();
   if (!options) return kUsage;
-  const embed::EmbedSettings settings = cli.embed_settings();
+  const embed::EmbedSettings settings = cli.embed_settings(&interrupted);
   auto stage = [&](const std::string& what, double seconds) {
     if (!cli.quiet()) std::cerr << "[quadmesh] " << what << " (" << seconds << " s)\n";
   };
 
-  const auto out = apps::open_output(out_dir);
+  const auto out = apps::open_output(out_dir, "quadmesh", force);
   if (!out) return kUsage;
 
   return apps::report_errors([&]() -> int {
@@ -119,6 +130,8 @@ int main(int argc, char** argv) {
     embed::Embedding embedding(problem.layout, problem.target, problem.landmarks);
     const embed::EmbedResult embedded = embed::run_embedding(embedding, settings);
     cli.end_progress();
+    // The stages below have no partial result to keep.
+    io::abort_on_interrupt();
     if (!embedded.complete) {
       std::cerr << "error: cannot embed layout '" << options->layout_path << "' into '" << options->target_path
                 << "': " << apps::incomplete_reason(embedded) << '\n';
@@ -136,6 +149,7 @@ int main(int argc, char** argv) {
             smoothed->seconds);
     }
 
+    if (!cli.quiet()) std::cerr << "[quadmesh] " << apps::quad_request_summary(problem.target, quad_options) << '\n';
     const auto t_quad = apps::Clock::now();
     quad_options.relax = !no_relax;
     const quad::QuadMeshResult quads = quad::make_quad_mesh(network, quad_options);
@@ -166,7 +180,7 @@ int main(int argc, char** argv) {
                          {"total_s", seconds_since(t_start)}};
     apps::write_json(out->file("report.json"), report);
     out->commit();
-    apps::print_quadmesh_summary(quality, out_dir, cli.quiet());
-    return kOk;
+    apps::print_quadmesh_summary(quality, jacobians, problem, out_dir, cli.quiet());
+    return embedded.interrupted ? 128 + io::interrupt_signal() : kOk;
   });
 }

@@ -45,6 +45,7 @@ public:
 private:
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
   double remaining() const { return settings_.time_limit_s - elapsed(); }
+  bool stop_requested() const { return settings_.stop && settings_.stop->load(std::memory_order_relaxed); }
   void run_greedy();
   void make_root(Worker& worker);
   std::vector<Expansion> expand(std::vector<Worker>& workers, const std::vector<int>& batch) const;
@@ -87,6 +88,10 @@ void BranchAndBound::run_greedy() {
   const int num_orders = static_cast<int>(std::size(orders));
   for (int k = 0; k < num_orders; ++k) {
     if (remaining() <= 0) break;
+    if (upper_bound_ < kInfinity && stop_requested()) {
+      result_.interrupted = true;
+      break;
+    }
     const GreedyAlgorithm algo = orders[k];
     Embedding trial = embedding_;
     GreedyOptions options;
@@ -360,6 +365,10 @@ BranchAndBoundResult BranchAndBound::run() {
   while (!queue_.empty()) {
     if (remaining() <= 0 || result_.nodes >= settings_.node_limit) {
       result_.timed_out = true;
+      break;
+    }
+    if (stop_requested()) {
+      result_.interrupted = true;
       break;
     }
     if (upper_bound_ < kInfinity && (upper_bound_ - global_lower_bound()) <= settings_.gap * upper_bound_) break;

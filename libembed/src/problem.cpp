@@ -53,6 +53,10 @@ double opposed_area_fraction(const LayoutMesh& layout, const RefinableMesh& targ
   return total > 0 ? opposed / total : 0.0;
 }
 
+double opposed_area_fraction_as_used(const Problem& problem) {
+  return problem.layout_flipped ? 1 - problem.opposed_area_fraction : problem.opposed_area_fraction;
+}
+
 Problem load_problem(const ProblemOptions& options) {
   Problem problem;
   problem.target_soup = read_polygon_soup(options.target_path);
@@ -122,6 +126,20 @@ Problem load_problem(const ProblemOptions& options) {
           "layout orientation reversed: " + fixed(100 * problem.opposed_area_fraction, 0) +
           "% of its face area faces against the target's normals (use --keep-orientation to prevent)");
   }
+  // Whatever the policy, a layout used mostly against the target embeds as
+  // its mirror image: paths wind the wrong way round the landmarks and come
+  // out much longer (a mirrored fish with --keep-orientation: +67%).
+  const double opposed_as_used = opposed_area_fraction_as_used(problem);
+  if (opposed_as_used > 0.5)
+    problem.warnings.push_back(
+        fixed(100 * opposed_as_used, 0) + "% of the layout's face area, as used" +
+        (options.orientation == OrientationPolicy::Flip   ? " (reversed by --flip-layout)"
+         : options.orientation == OrientationPolicy::Keep ? " (kept by --keep-orientation)"
+                                                          : " (kept: under the " +
+                                                                fixed(100 * options.flip_area_fraction, 0) +
+                                                                "% that reverses it)") +
+        ", faces against the target's normals: the embedding is then a mirror image, with paths winding the "
+        "wrong way round the landmarks; check the layout's orientation");
   return problem;
 }
 

@@ -28,6 +28,7 @@ EmbedResult run_embedding(Embedding& embedding, const EmbedSettings& settings) {
     BranchAndBoundResult r = branch_and_bound(embedding, settings.branch_and_bound);
     result.complete = r.complete;
     result.timed_out = r.timed_out;
+    result.interrupted = r.interrupted;
     result.cost = r.cost;
     result.seconds = r.seconds;
     result.branch_and_bound = std::move(r);

@@ -32,12 +32,15 @@ catch_discover_tests(test_quadmesh_cli)
 if(XVFB_RUN)
   add_test(NAME "quadmesh and crossparam: render their PNGs under xvfb"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_outputs.sh ${XVFB_RUN} $<TARGET_FILE:quadmesh>
-                   $<TARGET_FILE:crossparam> ${PROJECT_SOURCE_DIR})
+                   $<TARGET_FILE:crossparam> ${PROJECT_SOURCE_DIR} $<TARGET_FILE:embed_app>)
   if(LE_SANITIZE)
     # Mesa's driver leaks on unload; see tests/io/CMakeLists.txt.
     set_tests_properties("quadmesh and crossparam: render their PNGs under xvfb" PROPERTIES
                          ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   endif()
+else()
+  add_test(NAME "quadmesh and crossparam: render their PNGs under xvfb"
+           COMMAND sh -c "echo 'xvfb-run not found: install xvfb' >&2; exit 1")
 endif()
 
 add_executable(test_crossparam_cli test_crossparam_cli.cpp)

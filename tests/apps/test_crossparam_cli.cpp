@@ -125,7 +125,22 @@ TEST_CASE("crossparam: refusals exit with 2 and write nothing", "[apps]") {
   }
   SECTION("genus mismatch") {
     const std::string torus = shared_data("github-odedstein-meshes/objects/torus/torus.obj");
-    if (torus.empty()) return;
     refused("--layout " + p.layout + " " + p.a + " " + torus + " --landmarks-a " + p.landmarks, "genus");
   }
+}
+
+TEST_CASE("crossparam: a bad landmark file for B is refused before A is embedded", "[apps]") {
+  TempDir dir;
+  const Pair p = make_pair(dir);
+  const std::string out = dir.file("out");
+  const std::string bad = write_text(dir.file("lm_b.txt"), "0\n1\n2\n");
+  const auto r = run("--layout " + p.layout + " " + p.a + " " + p.b + " --landmarks-a " + p.landmarks +
+                         " --landmarks-b " + bad + " --out " + out,
+                     dir);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 2);
+  REQUIRE(r.output.find("lm_b.txt") != std::string::npos);
+  // No embedding ran: neither its message nor branch-and-bound's progress.
+  REQUIRE(r.output.find("embedded the layout") == std::string::npos);
+  REQUIRE_FALSE(fs::exists(out));
 }

@@ -1,6 +1,7 @@
 // End-to-end tests of the `embed` program: exit codes, outputs, refusals.
 #include "embed/embedding_file.hpp"
 #include "embed/layout.hpp"
+#include "embed/polygon_soup.hpp"
 #include "embed/problem.hpp"
 #include "embed/shapes.hpp"
 #include "test_util.hpp"
@@ -117,7 +118,6 @@ TEST_CASE("embed: invalid input exits with 2, names the file and writes nothing"
   }
   SECTION("wrong genus") {
     const std::string torus = shared_data("github-odedstein-meshes/objects/torus/torus.obj");
-    if (torus.empty()) return;
     refused(torus, "genus 1");
   }
   SECTION("layout/landmark mismatch") {
@@ -156,9 +156,7 @@ TEST_CASE("embed: branch-and-bound reports bounds and writes their plot", "[apps
   REQUIRE(report["branch_and_bound"]["settings"]["priority"] == "mixed");
   for (const char* key : {"cost", "lower_bound", "gap", "proven", "time_to_best_s", "nodes"}) REQUIRE(report.contains(key));
   REQUIRE(report["lower_bound"].get<double>() <= report["cost"].get<double>());
-  // Never worse than the greedy orders it started from.
-  for (const auto& [name, cost] : report["branch_and_bound"]["greedy_costs"].items())
-    REQUIRE(report["cost"].get<double>() <= cost.get<double>() + 1e-12);
+  REQUIRE(report["interrupted"] == false);
   std::ifstream csv(fs::path(out) / "bounds.csv");
   std::string header;
   std::getline(csv, header);
@@ -202,4 +200,140 @@ TEST_CASE("embed --smooth: smoothed paths in the outputs, lengths before and aft
   REQUIRE(sum == Approx(s["length_after"].get<double>()).epsilon(1e-9));
   REQUIRE(s["retraced"].get<int>() + s["kept"].get<int>() == 2 * static_cast<int>(report["edges"].size()));
   REQUIRE(report["refined_target"]["vertices"].get<int>() > report["inputs"]["target_topology"]["vertices"].get<int>());
+}
+
+TEST_CASE("embed: without the greedy start, the lower bound is below every greedy order's cost", "[apps]") {
+  // LB <= optimum <= any complete embedding; with the greedy start the cost
+  // side would hold by construction, so the search runs from scratch.
+  TempDir dir;
+  const std::string inputs = kExample + "fish_layout.obj " + kExample + "fish.obj";
+  const auto r = run(inputs + " --no-greedy-init --time-limit 3 --threads 1 --out " + dir.file("bnb"), dir);
+  INFO(r.output);
+  REQUIRE((r.exit_code == 0 || r.exit_code == 3));
+  const auto bnb = read_report(dir.file("bnb"));
+  REQUIRE(bnb["branch_and_bound"]["greedy_costs"].empty());
+  const double lower_bound = bnb["lower_bound"].get<double>();
+  REQUIRE(lower_bound > 0);
+  int complete = 0;
+  for (const char* algo : {"greedy", "praun", "kraevoy", "schreiner"}) {
+    const std::string out = dir.file(algo);
+    const auto g = run(inputs + " --algo " + algo + " --out " + out, dir);
+    if (g.exit_code != 0) continue;
+    ++complete;
+    INFO(algo);
+    REQUIRE(lower_bound <= read_report(out)["cost"].get<double>() + 1e-9);
+    for (const auto& e : bnb["bound_events"])
+      if (!e["lower_bound"].is_null()) REQUIRE(e["lower_bound"].get<double>() <= read_report(out)["cost"].get<double>() + 1e-9);
+  }
+  REQUIRE(complete > 0);
+}
+
+TEST_CASE("embed: SIGTERM writes the best embedding so far with its bounds, marked interrupted", "[apps][interrupt]") {
+  // On the fish the gap stalls near 5%, so without a time limit only the
+  // signal ends the run. The signal waits for the staging folder: by then
+  // the handler is installed.
+  TempDir dir;
+  const std::string out = dir.file("out");
+  const std::string script = std::string(EMBED_EXE) + " " + kExample + "fish_layout.obj " + kExample +
+                             "fish.obj --time-limit inf --out " + out + " 2>" + dir.file("embed.log") +
+                             " & pid=$!\ncd " + dir.path().string() +
+                             "\nwhile ! ls -a | grep -q '^[.]out[.]tmp-'; do sleep 0.05; done\nsleep 1\n"
+                             "kill -TERM $pid\nwait $pid\necho exit=$?\n";
+  const auto r = run_command("sh " + write_text(dir.file("interrupt.sh"), script), dir);
+  std::ifstream log_in(dir.file("embed.log"));
+  std::stringstream log;
+  log << log_in.rdbuf();
+  INFO(r.output << log.str());
+  REQUIRE(r.output.find("exit=143") != std::string::npos);
+  REQUIRE(log.str().find("terminated: stopping the search") != std::string::npos);
+  const auto report = read_report(out);
+  REQUIRE(report["interrupted"] == true);
+  REQUIRE(report["complete"] == true);
+  REQUIRE(report["branch_and_bound"]["timed_out"] == false);
+  REQUIRE(report["lower_bound"].get<double>() <= report["cost"].get<double>());
+  REQUIRE_FALSE(report["bound_events"].empty());
+  // The written embedding is the reported one.
+  ProblemOptions options;
+  options.layout_path = kExample + "fish_layout.obj";
+  options.target_path = kExample + "fish.obj";
+  const Problem problem = load_problem(options);
+  const Embedding loaded = read_embedding((fs::path(out) / "embedding.txt").string(), problem.layout, problem.target);
+  REQUIRE(loaded.is_complete());
+  REQUIRE(loaded.cost() == Approx(report["cost"].get<double>()).epsilon(1e-12));
+  for (const auto& entry : fs::directory_iterator(dir.path())) REQUIRE(entry.path().filename().string()[0] != '.');
+  for (const auto& entry : fs::directory_iterator(out))
+    REQUIRE(entry.path().filename().string().rfind(".tmp-", 0) != 0);
+}
+
+TEST_CASE("embed: --out refuses another tool's folder; --force and its own folder are replaced whole", "[apps]") {
+  TempDir dir;
+  const std::string out = dir.file("out");
+  const std::string inputs = kExample + "fish_layout.obj " + kExample + "fish.obj --algo kraevoy --out " + out;
+  fs::create_directories(out);
+  write_text((fs::path(out) / "quads.obj").string(), "v 0 0 0\n");
+  const auto refused = run(inputs, dir);
+  INFO(refused.output);
+  REQUIRE(refused.exit_code == 1);
+  REQUIRE(refused.output.find(out) != std::string::npos);
+  REQUIRE(refused.output.find("quads.obj") != std::string::npos);
+  REQUIRE(refused.output.find("--force") != std::string::npos);
+  // Untouched, and no staging folder left inside.
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(out)) names.push_back(entry.path().filename().string());
+  REQUIRE(names == std::vector<std::string>{"quads.obj"});
+
+  const auto forced = run(inputs + " --force", dir);
+  INFO(forced.output);
+  REQUIRE(forced.exit_code == 0);
+  REQUIRE_FALSE(fs::exists(fs::path(out) / "quads.obj"));
+  REQUIRE(fs::exists(fs::path(out) / "report.json"));
+
+  // A bnb run leaves bounds.png; a greedy run into the same folder replaces
+  // it whole, so no stale plot stays beside the new report.
+  const std::string fish = kExample + "fish_layout.obj " + kExample + "fish.obj";
+  REQUIRE(run(fish + " --time-limit 1 --threads 1 --out " + out, dir).exit_code == 0);
+  REQUIRE(fs::exists(fs::path(out) / "bounds.png"));
+  REQUIRE(run(inputs, dir).exit_code == 0);
+  REQUIRE_FALSE(fs::exists(fs::path(out) / "bounds.png"));
+  REQUIRE(read_report(out)["algorithm"] == "kraevoy");
+}
+
+TEST_CASE("embed: --time-limit must be positive seconds, said in one short line", "[apps]") {
+  TempDir dir;
+  const std::string inputs = kExample + "fish_layout.obj " + kExample + "fish.obj --out " + dir.file("out");
+  for (const char* bad : {"0", "-1", "soon"}) {
+    const auto r = run(inputs + " --time-limit " + bad, dir);
+    INFO(r.output);
+    REQUIRE(r.exit_code == 1);
+    REQUIRE(r.output.find("positive number of seconds") != std::string::npos);
+    REQUIRE(r.output.size() < 400);
+    REQUIRE_FALSE(fs::exists(dir.file("out")));
+  }
+  const auto help = run("--help", dir);
+  REQUIRE(help.output.find("default 30 s") != std::string::npos);
+}
+
+TEST_CASE("embed: a layout used against the target's orientation warns, whatever the flags", "[apps]") {
+  TempDir dir;
+  // The fish's layout mirrored, kept as it is; and the correct one reversed.
+  const PolygonSoup layout = read_polygon_soup(kExample + "fish_layout.obj");
+  const std::string mirrored = write_obj(dir.file("mirrored.obj"), reversed(layout));
+  const std::string target = kExample + "fish.obj";
+  for (const std::string& args : {mirrored + " " + target + " --keep-orientation",
+                                  kExample + "fish_layout.obj " + target + " --flip-layout"}) {
+    const std::string out = dir.file("out");
+    const auto r = run(args + " --algo kraevoy --force --out " + out, dir);
+    INFO(args << "\n" << r.output);
+    REQUIRE(r.output.find("faces against the target's normals: the embedding is then a mirror image") !=
+            std::string::npos);
+    const auto report = read_report(out);
+    REQUIRE(report["opposed_area_fraction"].get<double>() >= 0.0);
+    bool listed = false;
+    for (const auto& w : report["warnings"]) listed |= w.get<std::string>().find("mirror image") != std::string::npos;
+    REQUIRE(listed);
+  }
+  // The bundled layout as it is: no such warning.
+  const auto plain = run(kExample + "fish_layout.obj " + target + " --algo kraevoy --force --out " + dir.file("out"), dir);
+  REQUIRE(plain.exit_code == 0);
+  REQUIRE(plain.output.find("mirror image") == std::string::npos);
 }

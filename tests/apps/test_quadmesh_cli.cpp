@@ -163,3 +163,44 @@ TEST_CASE("quadmesh: usage errors exit with 1", "[apps]") {
   REQUIRE(run("", dir).exit_code == 1);
   REQUIRE(run("--help", dir).exit_code == 0);
 }
+
+TEST_CASE("quadmesh: inverted quads of a reversed layout are blamed on the orientation, first ones named", "[apps]") {
+  TempDir dir;
+  const std::string out = dir.file("out");
+  const auto r = run("--layout " + kExample + "fish_layout.obj " + kExample +
+                         "fish.obj --algo kraevoy --flip-layout --out " + out,
+                     dir);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto report = read_report(out);
+  REQUIRE(report["flipped_quads"].get<int>() > 0);
+  REQUIRE(r.output.find("likely cause: the layout is used against the target's orientation") != std::string::npos);
+  REQUIRE(r.output.find("reflex or needle") == std::string::npos);
+  // The first quad named is one of quads.obj's.
+  const auto at = r.output.find("(first: quads ");
+  REQUIRE(at != std::string::npos);
+  std::istringstream listed(r.output.substr(at + 14));
+  int first = -1;
+  listed >> first;
+  REQUIRE(first >= 0);
+  REQUIRE(first < report["quad_count"].get<int>());
+}
+
+TEST_CASE("quadmesh: an interrupt after the search aborts and leaves nothing", "[apps][interrupt]") {
+  TempDir dir;
+  const std::string out = dir.file("out");
+  const std::string log = dir.file("quadmesh.log");
+  const std::string script = "env -u DISPLAY " + std::string(QUADMESH_EXE) + " --layout " + kExample +
+                             "fish_layout.obj " + kExample + "fish.obj --algo kraevoy --faces 20000 --out " + out +
+                             " 2>" + log + " & pid=$!\nwhile ! grep -q 'quad meshing' " + log +
+                             "; do sleep 0.02; done\nkill -TERM $pid\nwait $pid\necho exit=$?\n";
+  const auto r = run_command("sh " + write_text(dir.file("interrupt.sh"), script), dir);
+  std::ifstream log_in(log);
+  std::stringstream text;
+  text << log_in.rdbuf();
+  INFO(r.output << text.str());
+  REQUIRE(r.output.find("exit=143") != std::string::npos);
+  REQUIRE(text.str().find("aborted") != std::string::npos);
+  REQUIRE_FALSE(fs::exists(out));
+  for (const auto& entry : fs::directory_iterator(dir.path())) REQUIRE(entry.path().filename().string()[0] != '.');
+}

@@ -245,7 +245,8 @@ inline void check_survives_damage(const TempDir& dir, const std::string& name, c
   }
 }
 
-/// Directory of the shared read-only test data, or "" (with a warning): the
+/// Directory of the shared read-only test data (the test fails without it:
+/// CI always has it, and a skip would pass unseen): the
 /// environment variable LE_SHARED_DATA (relative paths from the source dir),
 /// else the build's LE_SHARED_DATA definition, else <source>/../shared/data.
 inline std::string shared_data_dir() {
@@ -261,26 +262,20 @@ inline std::string shared_data_dir() {
   }
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) {
-    WARN("shared test data not found at " << dir.string() << "; skipping");
-    return "";
+    FAIL("shared test data not found at " << dir.string() << " (set LE_SHARED_DATA)");
   }
   return dir.string();
 #else
-  WARN("LE_SOURCE_DIR not defined; skipping tests on shared data");
+  FAIL("LE_SOURCE_DIR not defined: the tests on shared data cannot find it");
   return "";
 #endif
 }
 
-/// Path of a shared data file, or "" (with a warning) when it is absent.
+/// Path of a shared data file; the test fails when it is absent.
 inline std::string shared_file(const std::string& relative) {
-  const std::string dir = shared_data_dir();
-  if (dir.empty()) return "";
-  const fs::path p = fs::path(dir) / relative;
+  const fs::path p = fs::path(shared_data_dir()) / relative;
   std::error_code ec;
-  if (!fs::is_regular_file(p, ec)) {
-    WARN("shared test file " << p.string() << " not found; skipping");
-    return "";
-  }
+  if (!fs::is_regular_file(p, ec)) FAIL("shared test file " << p.string() << " not found");
   return p.string();
 }
 

@@ -1,6 +1,7 @@
 #include "embed/branch_and_bound.hpp"
 #include "embed/greedy.hpp"
 #include "embed/layout.hpp"
+#include "embed/patches.hpp"
 #include "embed/path_search.hpp"
 #include "embed/problem.hpp"
 #include "embed/shapes.hpp"
@@ -10,6 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <limits>
 #include <numeric>
@@ -86,21 +88,27 @@ TEST_CASE("branch_and_bound: finds the exhaustive optimum over insertion orders"
   }
 }
 
-TEST_CASE("branch_and_bound: never worse than any greedy order, bounds consistent", "[bnb]") {
+TEST_CASE("branch_and_bound: without the greedy start, within the gap of every greedy order", "[bnb]") {
+  // The greedy start would make "never worse than greedy" hold by
+  // construction; from scratch it holds only if the bounds are right:
+  // cost - LB <= gap * cost and LB <= optimum <= any greedy cost.
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     INFO("seed " << seed);
     const Case c = random_case(shapes::cube_layout(), 8, seed);
     BranchAndBoundSettings s;
     s.threads = 1;
-    s.time_limit_s = 20;
+    s.greedy_init = false;
+    s.time_limit_s = 60;
     Embedding e(c.layout, c.target, c.landmarks);
     const auto r = run(c, s, &e);
     REQUIRE(r.complete);
+    REQUIRE(r.proven);
+    REQUIRE(r.greedy_costs.empty());
     for (auto algo : {GreedyAlgorithm::ShortestFirst, GreedyAlgorithm::Praun, GreedyAlgorithm::Kraevoy,
                       GreedyAlgorithm::Schreiner}) {
       Embedding g(c.layout, c.target, c.landmarks);
       const auto gr = embed_greedy(g, {algo});
-      if (gr.complete) REQUIRE(r.cost <= gr.cost + 1e-12);
+      if (gr.complete) REQUIRE((1 - s.gap) * r.cost <= gr.cost + 1e-12);
     }
     REQUIRE(r.lower_bound <= r.cost + 1e-12);
     REQUIRE(r.gap == Approx((r.cost - r.lower_bound) / r.cost).margin(1e-12));
@@ -112,11 +120,80 @@ TEST_CASE("branch_and_bound: never worse than any greedy order, bounds consisten
       last_lb = ev.lower_bound;
       last_ub = ev.upper_bound;
     }
-    // The returned embedding is the reported one and satisfies every invariant.
+    // The returned embedding is the reported one and satisfies every
+    // invariant: valid paths, and every patch a disk bounded by its layout face.
     REQUIRE(e.cost() == Approx(r.cost).epsilon(1e-12));
     REQUIRE(check_paths(e).empty());
-    const Regions regions = face_regions(e);
-    REQUIRE(regions.count == 6);
+    REQUIRE(check_patches(e, compute_patches(e)).empty());
+  }
+}
+
+TEST_CASE("branch_and_bound: every lower bound is below the exhaustive optimum, also when stopped early", "[bnb]") {
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+    INFO("seed " << seed);
+    const Case c = random_case(shapes::tetrahedron_layout(), 6, seed);
+    const double optimum = exhaustive_optimum(c);
+    REQUIRE(std::isfinite(optimum));
+    BranchAndBoundSettings s;
+    s.gap = 0;
+    s.threads = 1;
+    s.greedy_init = false;
+    const auto full = run(c, s);
+    REQUIRE(full.proven);
+    REQUIRE(full.cost == Approx(optimum).epsilon(1e-9));
+    for (const auto& ev : full.events) REQUIRE(ev.lower_bound <= optimum * (1 + 1e-12));
+    REQUIRE(full.nodes >= 1);
+    for (long long limit = 1; limit <= std::min<long long>(full.nodes, 30); ++limit) {
+      INFO("node limit " << limit);
+      s.node_limit = limit;
+      const auto r = run(c, s);
+      REQUIRE(r.nodes <= limit);
+      REQUIRE(r.lower_bound <= optimum * (1 + 1e-12));
+      for (const auto& ev : r.events) REQUIRE(ev.lower_bound <= optimum * (1 + 1e-12));
+      if (r.complete) REQUIRE(r.cost >= optimum * (1 - 1e-12));
+    }
+  }
+}
+
+TEST_CASE("branch_and_bound: the stop flag ends the search with the best embedding so far", "[bnb]") {
+  const Case c = random_case(shapes::cube_layout(), 16, 1);
+  std::atomic<bool> stop{true};
+  BranchAndBoundSettings s;
+  s.threads = 1;
+  s.gap = 0;
+  s.stop = &stop;
+  SECTION("set before the start: the first complete greedy order, nothing searched") {
+    Embedding e(c.layout, c.target, c.landmarks);
+    const auto r = run(c, s, &e);
+    REQUIRE(r.interrupted);
+    REQUIRE_FALSE(r.timed_out);
+    REQUIRE(r.complete);
+    REQUIRE(r.nodes == 0);
+    REQUIRE(r.greedy_costs.size() == 1);
+    REQUIRE(r.cost == r.greedy_costs.front().second);
+    REQUIRE(r.lower_bound <= r.cost);
+    REQUIRE(e.cost() == Approx(r.cost).epsilon(1e-12));
+    REQUIRE(check_patches(e, compute_patches(e)).empty());
+  }
+  SECTION("set while it runs: it stops after the batch under way") {
+    stop = false;
+    s.progress_interval_s = 0;
+    s.progress = [&](const BranchAndBoundProgress& p) {
+      if (p.nodes >= 3) stop = true;
+    };
+    const auto r = run(c, s);
+    REQUIRE(r.interrupted);
+    REQUIRE(r.nodes == 3);
+    REQUIRE(r.complete);
+    REQUIRE_FALSE(r.proven);
+    REQUIRE(r.lower_bound <= r.cost);
+  }
+  SECTION("without a greedy start nothing is found, and the result says so") {
+    s.greedy_init = false;
+    const auto r = run(c, s);
+    REQUIRE(r.interrupted);
+    REQUIRE_FALSE(r.complete);
+    REQUIRE(r.nodes == 0);
   }
 }
 
@@ -178,7 +255,7 @@ TEST_CASE("branch_and_bound: reproducible for a thread count and the same optimu
   REQUIRE(run(t, exact).cost == Approx(one).epsilon(1e-6));
 }
 
-TEST_CASE("branch_and_bound: honours the time limit", "[bnb]") {
+TEST_CASE("branch_and_bound: stops at the time limit", "[bnb]") {
   // A cube on a finer sphere whose proof takes far longer than the limit.
   const Case c = random_case(shapes::cube_layout(), 16, 1);
   BranchAndBoundSettings s;
@@ -192,7 +269,9 @@ TEST_CASE("branch_and_bound: honours the time limit", "[bnb]") {
   REQUIRE(r.complete);  // the greedy incumbent at least
   REQUIRE_FALSE(r.proven);
   REQUIRE(r.lower_bound <= r.cost);
-  REQUIRE(wall <= 1.1 * s.time_limit_s + 0.1);
+  // A sanity bound only (ctest -j and the sanitizers slow everything);
+  // how closely the limit is kept is measured by embed-bench.
+  REQUIRE(wall <= 3 * s.time_limit_s);
 }
 
 TEST_CASE("branch_and_bound: stops at the node limit, the same way every time", "[bnb]") {

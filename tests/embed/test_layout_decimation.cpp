@@ -101,10 +101,6 @@ TEST_CASE("a decimated layout embeds into its own mesh with its landmarks", "[de
 TEST_CASE("decimation keeps the genus and the disk boundary", "[decimation]") {
   SECTION("torus with 16 spread landmarks becomes a genus-1 layout") {
     const std::string torus = shared_data("synthetic/broken/target_genus1_torus/target.obj");
-    if (torus.empty()) {
-      WARN("../shared/data not found; skipping");
-      return;
-    }
     const PolygonSoup mesh = read_polygon_soup(torus);
     // Landmarks on a regular 4 x 4 pattern of the torus' parameter grid would
     // need its structure; farthest-point sampling spreads them without it.
@@ -136,10 +132,6 @@ TEST_CASE("decimation keeps the genus and the disk boundary", "[decimation]") {
 
 TEST_CASE("where checked collapses run out (a hand's fingertips) the layout is still valid", "[decimation]") {
   const std::string hand = shared_data("github-patr-schm-surface-maps/data/meshes/hand/hand_plain.obj");
-  if (hand.empty()) {
-    WARN("../shared/data not found; skipping");
-    return;
-  }
   const PolygonSoup mesh = read_polygon_soup(hand);
   const RefinableMesh target(mesh);
   const std::vector<int> landmarks =
@@ -158,20 +150,12 @@ TEST_CASE("where checked collapses run out (a hand's fingertips) the layout is s
 TEST_CASE("decimation refuses what it cannot do, naming the file", "[decimation]") {
   SECTION("too few landmarks for the genus") {
     const std::string torus = shared_data("synthetic/broken/target_genus1_torus/target.obj");
-    if (torus.empty()) {
-      WARN("../shared/data not found; skipping");
-      return;
-    }
     const PolygonSoup mesh = read_polygon_soup(torus);
     REQUIRE_THROWS_WITH(decimate_to_landmarks(mesh, {0, 100, 200, 300, 400, 500}),
                         Contains("target.obj") && Contains("genus 1 needs at least 7 vertices"));
   }
   SECTION("landmarks bunched on a torus leave vertices no collapse or flip can remove") {
     const std::string torus = shared_data("synthetic/broken/target_genus1_torus/target.obj");
-    if (torus.empty()) {
-      WARN("../shared/data not found; skipping");
-      return;
-    }
     REQUIRE_THROWS_WITH(decimate_to_landmarks(read_polygon_soup(torus), {0, 10, 20, 30, 40, 50, 60, 70}),
                         Contains("cannot decimate to the 8 landmarks") && Contains("other vertices are left"));
   }

@@ -207,7 +207,6 @@ TEST_CASE("read_polygon_soup: a large binary STL reads quickly", "[embed][io][sl
 TEST_CASE("read_polygon_soup: geometry-central STL box, ascii and binary agree", "[embed][io][data]") {
   const std::string ascii = shared_file("github-geometry-central/test/assets/stl_box_ascii.stl");
   const std::string binary = shared_file("github-geometry-central/test/assets/stl_box_binary.stl");
-  if (ascii.empty() || binary.empty()) return;
   const PolygonSoup a = read_polygon_soup(ascii);
   const PolygonSoup b = read_polygon_soup(binary);
   CHECK(a.points.size() == 8);
@@ -229,7 +228,6 @@ TEST_CASE("read_polygon_soup: geometry-central binary PLY meshes", "[embed][io][
   for (const Expected& e : {Expected{"spot.ply", 2930, 5856}, Expected{"fox.ply", 313, 622},
                             Expected{"sphere_small.ply", 162, 320}}) {
     const std::string p = shared_file(std::string("github-geometry-central/test/assets/") + e.file);
-    if (p.empty()) continue;
     INFO(p);
     const PolygonSoup soup = read_polygon_soup(p);
     CHECK(soup.source == p);
@@ -248,7 +246,6 @@ TEST_CASE("read_polygon_soup: OFF files with non-zero edge counts", "[embed][io]
                             Expected{"github-libigl-tutorial-data/decimated-knight.off", 502, 1000},
                             Expected{"github-pmp-data/off/hemisphere.off", 1861, 3600}}) {
     const std::string p = shared_file(e.file);
-    if (p.empty()) continue;
     INFO(p);
     const PolygonSoup soup = read_polygon_soup(p);
     CHECK(soup.points.size() == e.vertices);
@@ -258,7 +255,6 @@ TEST_CASE("read_polygon_soup: OFF files with non-zero edge counts", "[embed][io]
 
 TEST_CASE("read_polygon_soup: geometry-central OBJ polygons", "[embed][io][data]") {
   const std::string p = shared_file("github-geometry-central/test/assets/dodecahedron_poly.obj");
-  if (p.empty()) return;
   const PolygonSoup soup = read_polygon_soup(p);
   CHECK(soup.points.size() == 20);
   REQUIRE(soup.faces.size() == 12);
@@ -267,7 +263,6 @@ TEST_CASE("read_polygon_soup: geometry-central OBJ polygons", "[embed][io][data]
 
 TEST_CASE("read_polygon_soup: every shared mesh file reads", "[embed][io][data][slow]") {
   const std::string dir = shared_data_dir();
-  if (dir.empty()) return;
   int files = 0;
   for (const auto& entry : fs::recursive_directory_iterator(dir)) {
     if (!entry.is_regular_file()) continue;

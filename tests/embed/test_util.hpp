@@ -9,6 +9,7 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -76,10 +77,13 @@ inline PolygonSoup grid_disk_layout() {
   return layout;
 }
 
-/// Path of a file in ../shared/data, or "" when that folder is not there.
+/// Path of a file in ../shared/data. Throws (the test fails) when it is not
+/// there: CI always has the data, and a silent skip would pass unseen.
 inline std::string shared_data(const std::string& relative) {
   const std::filesystem::path p = std::filesystem::path(LE_SHARED_DATA) / relative;
-  return std::filesystem::exists(p) ? p.string() : std::string();
+  if (!std::filesystem::exists(p))
+    throw std::runtime_error("shared test data " + p.string() + " not found (the tests need ../shared/data)");
+  return p.string();
 }
 
 /// Each layout vertex on the nearest target vertex, by brute force (an

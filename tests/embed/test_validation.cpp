@@ -310,10 +310,6 @@ TEST_CASE("load_problem: refuses the broken inputs in the shared data", "[valida
   for (const auto& c : cases) {
     const std::string base = std::string("synthetic/broken/") + c.folder + "/";
     const std::string target = shared_data(base + "target.obj");
-    if (target.empty()) {
-      WARN("shared data not found; skipping " << c.folder);
-      continue;
-    }
     ProblemOptions o;
     o.target_path = target;
     o.layout_path = shared_data(base + "layout_cube.obj");

@@ -18,5 +18,7 @@ if(XVFB_RUN)
     set_tests_properties(render_under_xvfb PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   endif()
 else()
-  message(STATUS "xvfb-run not found: the [render] tests will not render")
+  # Without it the renderer would go untested while every test passes.
+  message(WARNING "xvfb-run not found: render_under_xvfb will fail (scripts/install-deps.sh installs xvfb)")
+  add_test(NAME render_under_xvfb COMMAND sh -c "echo 'xvfb-run not found: install xvfb' >&2; exit 1")
 endif()

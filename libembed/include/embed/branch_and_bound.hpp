@@ -5,6 +5,7 @@
 #include "embed/embedding.hpp"
 #include "embed/greedy.hpp"
 
+#include <atomic>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -52,6 +53,12 @@ struct BranchAndBoundSettings {
   /// Limit on the states expanded (for runs that must not depend on the
   /// machine's speed, e.g. comparisons); stops like the time limit.
   long long node_limit = std::numeric_limits<long long>::max();
+  /// Cancellation: once `*stop` is true (set from any thread or a signal
+  /// handler; it must outlive the call) the search ends as at the time limit
+  /// and returns the best embedding so far with `interrupted` set. The greedy
+  /// start still runs until its first complete order, so that a stopped run
+  /// has an embedding whenever a greedy order finds one.
+  const std::atomic<bool>* stop = nullptr;
   /// Worker threads; 0 = all hardware threads.
   int threads = 0;
   /// Start from the best greedy result (all four orders) as incumbent.
@@ -81,6 +88,7 @@ struct BranchAndBoundResult {
   double gap = 1;          ///< (cost - lower_bound) / cost
   bool proven = false;     ///< gap <= settings.gap
   bool timed_out = false;  ///< stopped by the time or node limit
+  bool interrupted = false;  ///< stopped by settings.stop
   double time_to_best_s = 0;
   double seconds = 0;
   double greedy_seconds = 0;

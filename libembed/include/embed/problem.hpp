@@ -48,6 +48,10 @@ struct Problem {
   std::vector<std::string> warnings;
 };
 
+/// The same fraction for the layout as used (after any flip): above 1/2 the
+/// embedding is the layout's mirror image.
+double opposed_area_fraction_as_used(const Problem& problem);
+
 /// @throw InputError naming the file and element of the first problem.
 Problem load_problem(const ProblemOptions& options);
 

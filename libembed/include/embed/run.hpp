@@ -27,6 +27,7 @@ struct EmbedResult {
   /// Every edge embedded and every patch a disk bounded by its layout edges.
   bool complete = false;
   bool timed_out = false;
+  bool interrupted = false;  ///< branch-and-bound stopped by its `stop` flag
   /// Greedy only: all edges embedded but the target boundary inside a layout face.
   bool invalid_patches = false;
   double cost = 0;
