@@ -265,7 +265,7 @@ TEST_CASE("embed: SIGTERM writes the best embedding so far with its bounds, mark
     REQUIRE(entry.path().filename().string().rfind(".tmp-", 0) != 0);
 }
 
-TEST_CASE("embed: --out refuses another tool's folder; --force and its own folder are replaced whole", "[apps]") {
+TEST_CASE("embed: --out refuses another tool's folder, --force and its own folder are replaced whole", "[apps]") {
   TempDir dir;
   const std::string out = dir.file("out");
   const std::string inputs = kExample + "fish_layout.obj " + kExample + "fish.obj --algo kraevoy --out " + out;

@@ -129,6 +129,7 @@ TEST_CASE("branch_and_bound: without the greedy start, within the gap of every g
 }
 
 TEST_CASE("branch_and_bound: every lower bound is below the exhaustive optimum, also when stopped early", "[bnb]") {
+  int searched = 0;
   for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
     INFO("seed " << seed);
     const Case c = random_case(shapes::tetrahedron_layout(), 6, seed);
@@ -142,7 +143,7 @@ TEST_CASE("branch_and_bound: every lower bound is below the exhaustive optimum, 
     REQUIRE(full.proven);
     REQUIRE(full.cost == Approx(optimum).epsilon(1e-9));
     for (const auto& ev : full.events) REQUIRE(ev.lower_bound <= optimum * (1 + 1e-12));
-    REQUIRE(full.nodes >= 1);
+    searched += full.nodes > 1;  // a conflict-free root needs no search
     for (long long limit = 1; limit <= std::min<long long>(full.nodes, 30); ++limit) {
       INFO("node limit " << limit);
       s.node_limit = limit;
@@ -153,6 +154,7 @@ TEST_CASE("branch_and_bound: every lower bound is below the exhaustive optimum, 
       if (r.complete) REQUIRE(r.cost >= optimum * (1 - 1e-12));
     }
   }
+  REQUIRE(searched >= 2);
 }
 
 TEST_CASE("branch_and_bound: the stop flag ends the search with the best embedding so far", "[bnb]") {

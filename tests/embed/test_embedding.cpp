@@ -170,6 +170,41 @@ TEST_CASE("Embedding: a path squeezes between two paths inside one triangle stri
   }
 }
 
+namespace {
+/// Everything insert_path changes: the refined mesh's connectivity and
+/// positions, and which path owns each vertex and edge.
+struct EmbeddingSnapshot {
+  std::vector<int> to, next, face, out, face_halfedge, vertex_path, edge_path;
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<std::vector<int>> paths;
+  double cost = 0;
+  bool operator==(const EmbeddingSnapshot& o) const {
+    return to == o.to && next == o.next && face == o.face && out == o.out && face_halfedge == o.face_halfedge &&
+           vertex_path == o.vertex_path && edge_path == o.edge_path && positions == o.positions &&
+           paths == o.paths && cost == o.cost;
+  }
+};
+EmbeddingSnapshot snapshot(const Embedding& e) {
+  EmbeddingSnapshot s;
+  const RefinableMesh& m = e.mesh();
+  for (int h = 0; h < m.num_halfedges(); ++h) {
+    s.to.push_back(m.to_vertex(h));
+    s.next.push_back(m.next(h));
+    s.face.push_back(m.face(h));
+  }
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    s.out.push_back(m.out_halfedge(v));
+    s.positions.push_back(m.position(v));
+    s.vertex_path.push_back(e.path_through_vertex(v));
+  }
+  for (int f = 0; f < m.num_faces(); ++f) s.face_halfedge.push_back(m.face_halfedge(f));
+  for (int t_e = 0; t_e < m.num_edges(); ++t_e) s.edge_path.push_back(e.path_on_edge(t_e));
+  for (int l_e = 0; l_e < e.num_layout_edges(); ++l_e) s.paths.push_back(e.path(l_e));
+  s.cost = e.cost();
+  return s;
+}
+}  // namespace
+
 TEST_CASE("Embedding: insert then undo restores the state", "[embed]") {
   const PolygonSoup sphere = shapes::icosphere(5);
   const LayoutMesh layout = make_layout_mesh(shapes::cube_layout());
@@ -178,21 +213,22 @@ TEST_CASE("Embedding: insert then undo restores the state", "[embed]") {
   const auto first = search.shortest_path(embedding, 0);
   REQUIRE(first);
   embedding.insert_path(0, *first);
-  const int vertices = embedding.mesh().num_vertices();
-  const double cost = embedding.cost();
-  std::vector<std::vector<int>> paths;
+  // A snapshot after each insertion; undoing must give each back exactly.
+  std::vector<EmbeddingSnapshot> history{snapshot(embedding)};
+  const int splits_after_first = embedding.mesh().num_splits();
   for (int l_e : {3, 5, 7}) {
     const auto p = search.shortest_path(embedding, l_e);
     REQUIRE(p);
     embedding.insert_path(l_e, *p);
+    REQUIRE_FALSE(snapshot(embedding) == history.back());  // the comparison sees insertions
+    history.push_back(snapshot(embedding));
   }
-  for (int k = 0; k < 3; ++k) embedding.undo_last();
-  REQUIRE(embedding.mesh().num_vertices() == vertices);
-  REQUIRE(embedding.cost() == cost);
+  REQUIRE(embedding.mesh().num_splits() > splits_after_first);  // so undo has splits to take back
+  for (int k = 3; k >= 1; --k) {
+    embedding.undo_last();
+    REQUIRE(snapshot(embedding) == history[k - 1]);
+  }
   REQUIRE(embedding.num_embedded() == 1);
-  for (int l_e : {3, 5, 7}) REQUIRE_FALSE(embedding.is_embedded(l_e));
-  for (int v = 0; v < embedding.mesh().num_vertices(); ++v)
-    if (embedding.path_through_vertex(v) >= 0) REQUIRE(embedding.path_through_vertex(v) == 0);
   // The same query gives the same path again.
   const auto again = search.shortest_path(embedding, 3);
   REQUIRE(again);
