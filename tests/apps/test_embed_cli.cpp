@@ -314,26 +314,29 @@ TEST_CASE("embed: --time-limit must be positive seconds, said in one short line"
 }
 
 TEST_CASE("embed: a layout used against the target's orientation warns, whatever the flags", "[apps]") {
+  // The cube layout on a sphere (fast; the fish behaves the same): mirrored
+  // and kept as it is, and the correct one reversed.
   TempDir dir;
-  // The fish's layout mirrored, kept as it is; and the correct one reversed.
-  const PolygonSoup layout = read_polygon_soup(kExample + "fish_layout.obj");
+  const PolygonSoup layout = shapes::cube_layout();
+  const std::string correct = write_obj(dir.file("cube.obj"), layout);
   const std::string mirrored = write_obj(dir.file("mirrored.obj"), reversed(layout));
-  const std::string target = kExample + "fish.obj";
-  for (const std::string& args : {mirrored + " " + target + " --keep-orientation",
-                                  kExample + "fish_layout.obj " + target + " --flip-layout"}) {
+  const std::string target = write_obj(dir.file("sphere.obj"), shapes::icosphere(8));
+  for (const std::string& args : {mirrored + " " + target + " --keep-orientation", correct + " " + target + " --flip-layout"}) {
     const std::string out = dir.file("out");
     const auto r = run(args + " --algo kraevoy --force --out " + out, dir);
     INFO(args << "\n" << r.output);
     REQUIRE(r.output.find("faces against the target's normals: the embedding is then a mirror image") !=
             std::string::npos);
     const auto report = read_report(out);
-    REQUIRE(report["opposed_area_fraction"].get<double>() >= 0.0);
     bool listed = false;
     for (const auto& w : report["warnings"]) listed |= w.get<std::string>().find("mirror image") != std::string::npos;
     REQUIRE(listed);
   }
-  // The bundled layout as it is: no such warning.
-  const auto plain = run(kExample + "fish_layout.obj " + target + " --algo kraevoy --force --out " + dir.file("out"), dir);
-  REQUIRE(plain.exit_code == 0);
-  REQUIRE(plain.output.find("mirror image") == std::string::npos);
+  // The correct layout as it is, and the mirrored one left to the automatic flip: no such warning.
+  for (const std::string& args : {correct + " " + target, mirrored + " " + target}) {
+    const auto plain = run(args + " --algo kraevoy --force --out " + dir.file("out"), dir);
+    INFO(args << "\n" << plain.output);
+    REQUIRE(plain.exit_code == 0);
+    REQUIRE(plain.output.find("mirror image") == std::string::npos);
+  }
 }

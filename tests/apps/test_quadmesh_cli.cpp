@@ -78,8 +78,22 @@ TEST_CASE("quadmesh: the bundled example gives a closed quad mesh with one patch
   }
   for (const auto& [e, n] : uses) REQUIRE(n == 2);
   REQUIRE(num_vertices - static_cast<long>(uses.size()) + static_cast<long>(faces.size()) == 2);
-  for (const char* key : {"min_scaled_jacobian", "flipped_quads", "hausdorff_relative", "irregular_vertices"})
-    REQUIRE(report.contains(key));
+  // The valences against quads.obj itself; the quality figures against
+  // bounds the fish meets today with margin (kraevoy, default edge length:
+  // 37 of 1132 quads inverted, mean scaled Jacobian 0.69, Hausdorff 0.027).
+  std::map<int, int> valence;
+  for (const auto& f : faces)
+    for (int v : f) ++valence[v];
+  std::map<std::string, int> irregular;
+  for (const auto& [v, n] : valence)
+    if (n != 4) ++irregular[std::to_string(n)];
+  REQUIRE(report["irregular_vertices"].get<std::map<std::string, int>>() == irregular);
+  REQUIRE(report["degenerate_quads"] == 0);
+  REQUIRE(report["flipped_quads"].get<int>() <= report["quad_count"].get<int>() / 20);
+  REQUIRE(report["min_scaled_jacobian"].get<double>() <= report["mean_scaled_jacobian"].get<double>());
+  REQUIRE(report["mean_scaled_jacobian"].get<double>() > 0.5);
+  REQUIRE(report["hausdorff_relative"].get<double>() > 0);
+  REQUIRE(report["hausdorff_relative"].get<double>() < 0.05);
   REQUIRE(report["smoothing"]["retraced"].get<int>() > 0);
 
   // The glTF loads: two triangles per quad.
@@ -165,11 +179,13 @@ TEST_CASE("quadmesh: usage errors exit with 1", "[apps]") {
 }
 
 TEST_CASE("quadmesh: inverted quads of a reversed layout are blamed on the orientation, first ones named", "[apps]") {
+  // The cube layout on a sphere, reversed: it then faces against the
+  // sphere everywhere (the fish takes a minute to smooth its mirrored paths).
   TempDir dir;
   const std::string out = dir.file("out");
-  const auto r = run("--layout " + kExample + "fish_layout.obj " + kExample +
-                         "fish.obj --algo kraevoy --flip-layout --out " + out,
-                     dir);
+  const std::string sphere = write_obj(dir.file("sphere.obj"), shapes::icosphere(8));
+  const std::string cube = write_obj(dir.file("cube.obj"), shapes::cube_layout());
+  const auto r = run("--layout " + cube + " " + sphere + " --flip-layout --edge-length 0.2 --out " + out, dir);
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const auto report = read_report(out);

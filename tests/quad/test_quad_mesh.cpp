@@ -533,7 +533,11 @@ TEST_CASE("smooth_paths then make_quad_mesh: no flipped quads on a bumpy shape",
   const auto r = quad::make_quad_mesh(e.network, options);
   check_structure(r, e.layout, false);
   const auto quality = quad::measure_quality(r.mesh, 12, e.network.mesh, e.network.face_patch);
+  // Degenerate quads are not counted as flipped; both are failures here, and
+  // the independent normal check below does not rely on measure_quality.
   REQUIRE(quality.flipped_quads == 0);
+  REQUIRE(quality.degenerate_quads == 0);
+  REQUIRE(count_inverted_against_target(r.mesh, e.embedding->mesh()) == 0);
   REQUIRE(max_distance_to_target(r.mesh, e.embedding->mesh()) < 1e-6 * 3);
 }
 
