@@ -85,3 +85,7 @@ target_compile_definitions(test_jitter_cli PRIVATE
   JITTER_EXE="$<TARGET_FILE:jitter_experiment>")
 add_dependencies(test_jitter_cli jitter_experiment)
 catch_discover_tests(test_jitter_cli)
+
+# Without its data the suite would print a table of the synthetic cases alone.
+add_test(NAME "embed-bench: a missing data folder exits with 2 naming it"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_without_data.sh $<TARGET_FILE:embed_bench>)

@@ -206,7 +206,7 @@ TEST_CASE("make-collection: deformed copies with the same connectivity and landm
   REQUIRE_THAT(again.output, Contains("is not empty"));
 }
 
-TEST_CASE("embed-collection: a complete summary; bad models fail with their reason, the others succeed",
+TEST_CASE("embed-collection: a complete summary, bad models fail with their reason, the others succeed",
           "[apps][collection]") {
   TempDir dir;
   const Collection c(dir, false, true);
@@ -224,13 +224,18 @@ TEST_CASE("embed-collection: a complete summary; bad models fail with their reas
     REQUIRE(row.at("status") == "ok");
     REQUIRE(row.at("landmarks") == "8");
     const double bnb = std::stod(row.at("bnb")), lower = std::stod(row.at("lower_bound"));
+    // The lower bound, not the cost (B&B starts from these greedy costs):
+    // LB <= optimum <= every complete embedding.
     for (const char* greedy : {"praun", "kraevoy", "schreiner", "shortest_first"})
-      REQUIRE(bnb <= std::stod(row.at(greedy)) + 1e-9);
+      REQUIRE(lower <= std::stod(row.at(greedy)) + 1e-9);
     REQUIRE(lower <= bnb + 1e-9);
     REQUIRE(row.at("proven") == (std::stod(row.at("gap")) <= 0.01 ? "yes" : "no"));
     // The summary's cost is the model's own report's.
     std::ifstream report(fs::path(out) / "models" / name / "report.json");
     REQUIRE(std::abs(nlohmann::json::parse(report).at("cost").get<double>() - bnb) <= 1e-8 * bnb);
+    // Its log keeps embed's messages, at least the last progress line (bounds, states).
+    REQUIRE_THAT(read_file(fs::path(out) / "logs" / (std::string(name) + ".log")),
+                 Contains("UB") && Contains("LB") && Contains("states"));
   }
   REQUIRE(by_name.at("d_torus").at("status") == "failed");
   REQUIRE_THAT(by_name.at("d_torus").at("reason"), Contains("genus 1"));

@@ -54,7 +54,7 @@ struct SphereCase {
 
 }  // namespace
 
-TEST_CASE("jitter-experiment: one row per step, B&B never above a greedy order, jumps as defined", "[apps]") {
+TEST_CASE("jitter-experiment: one row per step, B&B's lower bound below every greedy cost, jumps as defined", "[apps]") {
   TempDir dir;
   const SphereCase c(dir);
   const std::string out = dir.file("out");
@@ -94,7 +94,8 @@ TEST_CASE("jitter-experiment: one row per step, B&B never above a greedy order, 
     for (const char* m : kMethods) {
       const std::string cost = row[column(std::string(m) + "_cost")];
       REQUIRE(step["runs"][m]["complete"].get<bool>() == !cost.empty());
-      if (!cost.empty()) REQUIRE(bnb <= std::stod(cost) + 1e-9);
+      // The lower bound, not the cost: B&B starts from the greedy orders.
+      if (!cost.empty()) REQUIRE(std::stod(row[column("bnb_lower_bound")]) <= std::stod(cost) + 1e-9);
     }
     if (k == 0) continue;
     // The threshold recomputed from the landmarks' travel: every cube corner

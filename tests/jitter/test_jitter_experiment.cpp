@@ -75,7 +75,9 @@ TEST_CASE("run_jitter_experiment: every algorithm at every step, bounds from the
     REQUIRE(bnb.complete);
     REQUIRE(bnb.lower_bound.has_value());
     REQUIRE(*bnb.lower_bound <= bnb.cost + 1e-9);
+    // B&B's cost is at most the greedy ones by construction (it starts from
+    // them); its lower bound is not: LB <= optimum <= every complete embedding.
     for (const JitterRun& run : r.steps[k].runs)
-      if (run.complete) REQUIRE(bnb.cost <= run.cost + 1e-9);
+      if (run.complete) REQUIRE(*bnb.lower_bound <= run.cost + 1e-9);
   }
 }
