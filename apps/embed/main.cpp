@@ -43,7 +43,7 @@ Outputs in --out DIR (written atomically: all or nothing):
   patches.vtp      refined target, cell data "patch" (layout face, -1 = none)
   embedding.glb    target coloured by patch, paths as lines (Blender, web viewers)
   refined.obj      refined target mesh (original vertices keep their indices)
-  paths.png        render of the target coloured by patch (needs an X display,
+  paths.png        the target coloured by patch, the paths drawn over it (needs an X display,
                    e.g. xvfb-run -a embed ...; skipped with a notice otherwise)
   embedding.txt    the embedding, loadable again (docs/FILE_FORMATS.md); the
                    shortest paths, before any --smooth

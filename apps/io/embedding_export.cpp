@@ -45,7 +45,9 @@ bool write_embedding_png(const AtomicOutputDir& out, const std::string& name, co
   RenderLayer layer;
   layer.surface.points = surface.points;
   for (const auto& t : surface.triangles) layer.surface.polygons.push_back({t[0], t[1], t[2]});
-  layer.labels = surface.face_labels;
+  for (int label : surface.face_labels) layer.colors.push_back(label_color(label));
+  for (const auto& path : network.paths)
+    for (std::size_t k = 1; k < path.size(); ++k) layer.segments.push_back({path[k - 1], path[k]});
   render_png(out.file(name).string(), {layer});
   return true;
 }

@@ -17,8 +17,8 @@ LabeledSurface refined_surface(const embed::PathNetwork& network);
 /// refined target's vertex positions (only vertices on paths are kept).
 LabeledPolylines path_polylines(const embed::PathNetwork& network);
 
-/// `name` (e.g. paths.png): the refined target coloured by patch, so the
-/// paths show as the borders between colours, with its edges drawn. False,
+/// `name` (e.g. paths.png): the refined target coloured by patch with the
+/// paths drawn over it, upright (io::default_view). False,
 /// after a notice, without an X display.
 bool write_embedding_png(const AtomicOutputDir& out, const std::string& name, const embed::PathNetwork& network);
 
