@@ -78,8 +78,22 @@ TEST_CASE("quadmesh: the bundled example gives a closed quad mesh with one patch
   }
   for (const auto& [e, n] : uses) REQUIRE(n == 2);
   REQUIRE(num_vertices - static_cast<long>(uses.size()) + static_cast<long>(faces.size()) == 2);
-  for (const char* key : {"min_scaled_jacobian", "flipped_quads", "hausdorff_relative", "irregular_vertices"})
-    REQUIRE(report.contains(key));
+  // The valences against quads.obj itself; the quality figures against
+  // bounds the fish meets today with margin (kraevoy, default edge length:
+  // 37 of 1132 quads inverted, mean scaled Jacobian 0.69, Hausdorff 0.027).
+  std::map<int, int> valence;
+  for (const auto& f : faces)
+    for (int v : f) ++valence[v];
+  std::map<std::string, int> irregular;
+  for (const auto& [v, n] : valence)
+    if (n != 4) ++irregular[std::to_string(n)];
+  REQUIRE(report["irregular_vertices"].get<std::map<std::string, int>>() == irregular);
+  REQUIRE(report["degenerate_quads"] == 0);
+  REQUIRE(report["flipped_quads"].get<int>() <= report["quad_count"].get<int>() / 20);
+  REQUIRE(report["min_scaled_jacobian"].get<double>() <= report["mean_scaled_jacobian"].get<double>());
+  REQUIRE(report["mean_scaled_jacobian"].get<double>() > 0.5);
+  REQUIRE(report["hausdorff_relative"].get<double>() > 0);
+  REQUIRE(report["hausdorff_relative"].get<double>() < 0.05);
   REQUIRE(report["smoothing"]["retraced"].get<int>() > 0);
 
   // The glTF loads: two triangles per quad.
@@ -162,4 +176,47 @@ TEST_CASE("quadmesh: usage errors exit with 1", "[apps]") {
   REQUIRE(run("--faces 10 --edge-length 0.1 --layout a.obj b.obj", dir).exit_code == 1);
   REQUIRE(run("", dir).exit_code == 1);
   REQUIRE(run("--help", dir).exit_code == 0);
+}
+
+TEST_CASE("quadmesh: inverted quads of a reversed layout are blamed on the orientation, first ones named", "[apps]") {
+  // The cube layout on a sphere, reversed: it then faces against the
+  // sphere everywhere (the fish takes a minute to smooth its mirrored paths).
+  TempDir dir;
+  const std::string out = dir.file("out");
+  const std::string sphere = write_obj(dir.file("sphere.obj"), shapes::icosphere(8));
+  const std::string cube = write_obj(dir.file("cube.obj"), shapes::cube_layout());
+  const auto r = run("--layout " + cube + " " + sphere + " --flip-layout --edge-length 0.2 --out " + out, dir);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto report = read_report(out);
+  REQUIRE(report["flipped_quads"].get<int>() > 0);
+  REQUIRE(r.output.find("likely cause: the layout is used against the target's orientation") != std::string::npos);
+  REQUIRE(r.output.find("reflex or needle") == std::string::npos);
+  // The first quad named is one of quads.obj's.
+  const auto at = r.output.find("(first: quads ");
+  REQUIRE(at != std::string::npos);
+  std::istringstream listed(r.output.substr(at + 14));
+  int first = -1;
+  listed >> first;
+  REQUIRE(first >= 0);
+  REQUIRE(first < report["quad_count"].get<int>());
+}
+
+TEST_CASE("quadmesh: an interrupt after the search aborts and leaves nothing", "[apps][interrupt]") {
+  TempDir dir;
+  const std::string out = dir.file("out");
+  const std::string log = dir.file("quadmesh.log");
+  const std::string script = "env -u DISPLAY " + std::string(QUADMESH_EXE) + " --layout " + kExample +
+                             "fish_layout.obj " + kExample + "fish.obj --algo kraevoy --faces 20000 --out " + out +
+                             " 2>" + log + " & pid=$!\nwhile ! grep -q 'quad meshing' " + log +
+                             "; do sleep 0.02; done\nkill -TERM $pid\nwait $pid\necho exit=$?\n";
+  const auto r = run_command("sh " + write_text(dir.file("interrupt.sh"), script), dir);
+  std::ifstream log_in(log);
+  std::stringstream text;
+  text << log_in.rdbuf();
+  INFO(r.output << text.str());
+  REQUIRE(r.output.find("exit=143") != std::string::npos);
+  REQUIRE(text.str().find("aborted") != std::string::npos);
+  REQUIRE_FALSE(fs::exists(out));
+  for (const auto& entry : fs::directory_iterator(dir.path())) REQUIRE(entry.path().filename().string()[0] != '.');
 }
