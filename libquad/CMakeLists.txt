@@ -6,6 +6,7 @@ add_library(quad
   src/patch_parametrization.cpp
   src/quad_layout_refinement.cpp
   src/quad_mesh.cpp
+  src/piece_counts.cpp
   src/quality.cpp
   src/quad_relaxation.cpp
   src/seamless_parametrization.cpp

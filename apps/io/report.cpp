@@ -185,7 +185,7 @@ Json quadmesh_report(const EmbeddingCli& cli, const embed::ProblemOptions& optio
                  {"boundary_vertices", quality.boundary_vertices},
                  {"vertices", quads.mesh.points.size()}};
   report["inputs"] = inputs_json(options, problem);
-  report["quad_layout"] = {{"split_ngons", quads.layout.split},
+  report["quad_layout"] = {{"split_faces", quads.layout.split_faces},
                            {"chords", quads.num_chords},
                            {"edge_length", quads.edge_length},
                            {"requested_faces", quad_options.faces > 0 ? Json(quad_options.faces) : Json(nullptr)},

@@ -32,14 +32,16 @@ int split_between(embed::PathNetwork& net, int a, int b, double t) {
   return m;
 }
 
-/// Puts the point at half the length of a side chain on its path (a new
-/// vertex unless a path vertex that is no landmark lies within a twentieth
-/// of an edge); returns the vertex and the layout edge whose path holds it.
-std::pair<int, int> insert_midpoint(embed::PathNetwork& net, const std::vector<OpenMesh::HalfedgeHandle>& chain,
-                                    const std::vector<char>& is_landmark) {
+/// Puts the point at arc fraction `fraction` of a side chain on its path (a
+/// new vertex unless a path vertex that is no landmark lies within a
+/// twentieth of an edge); returns the vertex and the layout edge whose path
+/// holds it.
+std::pair<int, int> insert_split_point(embed::PathNetwork& net, const std::vector<OpenMesh::HalfedgeHandle>& chain,
+                                       double fraction, const std::vector<char>& is_landmark) {
   const auto& layout = net.layout_mesh();
   double total = 0;
   for (auto h : chain) total += net.path_length(layout.edge_handle(h).idx());
+  const double goal = fraction * total;
   double walked = 0;
   for (size_t j = 0; j < chain.size(); ++j) {
     const int edge = layout.edge_handle(chain[j]).idx();
@@ -47,11 +49,11 @@ std::pair<int, int> insert_midpoint(embed::PathNetwork& net, const std::vector<O
     for (size_t i = 0; i + 1 < path.size(); ++i) {
       const double length = (net.mesh.position(path[i + 1]) - net.mesh.position(path[i])).norm();
       const bool last = j + 1 == chain.size() && i + 2 == path.size();
-      if (walked + length < total / 2 && !last) {
+      if (walked + length < goal && !last) {
         walked += length;
         continue;
       }
-      const double t = std::clamp((total / 2 - walked) / length, 0.0, 1.0);
+      const double t = std::clamp((goal - walked) / length, 0.0, 1.0);
       if (t < 0.05 && !is_landmark[path[i]]) return {path[i], edge};
       if (t > 0.95 && !is_landmark[path[i + 1]]) return {path[i + 1], edge};
       const int m = split_between(net, path[i], path[i + 1], t);
@@ -62,7 +64,7 @@ std::pair<int, int> insert_midpoint(embed::PathNetwork& net, const std::vector<O
       return {m, edge};
     }
   }
-  throw std::logic_error("insert_midpoint: empty chain");
+  throw std::logic_error("insert_split_point: empty chain");
 }
 
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
@@ -139,22 +141,34 @@ std::vector<int> cut_segment(embed::PathNetwork& net, int patch, int from, int t
 
 }  // namespace
 
-RefinedLayout refine_to_quads(const embed::PathNetwork& input) {
+RefinedLayout refine_to_quads(const embed::PathNetwork& input, const std::vector<char>& split_face,
+                              const std::vector<double>& chain_fraction) {
   const auto& layout = input.layout_mesh();
   const int num_v = static_cast<int>(layout.n_vertices());
   const int num_f = static_cast<int>(layout.n_faces());
   const detail::SideChains sides = detail::side_chains(layout);
   const int num_c = static_cast<int>(sides.halfedges.size());
+  const detail::PieceIds pieces(layout, sides);
 
-  // Side midpoints first, so that the patches' boundaries hold them.
+  // Split points first, so that the patches' boundaries hold them.
   embed::PathNetwork net = input;
   std::vector<char> is_landmark(net.mesh.num_vertices(), 0);
   for (int v : net.landmarks) is_landmark[v] = 1;
-  std::vector<int> midpoint(num_c), midpoint_edge(num_c);
+  RefinedLayout refined;
+  refined.split_point.assign(num_c, -1);
+  refined.centre.assign(num_f, -1);
+  std::vector<int> split_vertex(num_c, -1), split_edge(num_c, -1);  // mesh vertex, input layout edge
+  embed::PolygonSoup soup;
+  for (int v = 0; v < num_v; ++v) soup.points.push_back(net.mesh.position(net.landmarks[v]));
+  std::vector<int> landmarks = net.landmarks;
   for (int c = 0; c < num_c; ++c) {
-    std::tie(midpoint[c], midpoint_edge[c]) = insert_midpoint(net, sides.halfedges[c], is_landmark);
+    if (!(chain_fraction[c] > 0 && chain_fraction[c] < 1)) continue;
+    std::tie(split_vertex[c], split_edge[c]) = insert_split_point(net, sides.halfedges[c], chain_fraction[c], is_landmark);
     is_landmark.resize(net.mesh.num_vertices(), 0);
-    is_landmark[midpoint[c]] = 1;
+    is_landmark[split_vertex[c]] = 1;
+    refined.split_point[c] = static_cast<int>(soup.points.size());
+    soup.points.push_back(net.mesh.position(split_vertex[c]));
+    landmarks.push_back(split_vertex[c]);
   }
   {
     // Floater's condition for the face maps (no edge inside a face between two of its boundary vertices).
@@ -163,25 +177,42 @@ RefinedLayout refine_to_quads(const embed::PathNetwork& input) {
     net.face_patch = std::move(pm.face_patch);
   }
 
-  // Per face: its map onto the regular polygon of its corners, a centre and
-  // the spokes to its sides' midpoints.
-  RefinedLayout refined;
-  embed::PolygonSoup soup;
-  for (int v = 0; v < num_v; ++v) soup.points.push_back(net.mesh.position(net.landmarks[v]));
-  for (int c = 0; c < num_c; ++c) soup.points.push_back(net.mesh.position(midpoint[c]));
-  std::vector<int> centre(num_f);
-  std::map<std::pair<int, int>, std::vector<int>> spoke_path;  // (face, chain) -> centre .. midpoint
-  std::vector<int> face_quad(net.mesh.num_faces(), -1);       // refined face of each mesh face, filled below
+  // Per split face: its map onto the regular polygon of its corners, a
+  // centre and the spokes to its sides' split points. Per face, the quads.
+  std::map<std::pair<int, int>, std::vector<int>> spoke_path;  // (face, chain) -> centre .. split point
+  std::vector<int> face_quad(net.mesh.num_faces(), -1);       // refined face of each mesh face
   std::vector<std::vector<int>> quads;
   for (int f = 0; f < num_f; ++f) {
-    std::vector<int> corner_index;
-    const std::vector<int> loop = net.patch_boundary(f, &corner_index);
     std::vector<OpenMesh::HalfedgeHandle> hs;
     for (auto h : layout.fh_range(layout.face_handle(f))) hs.push_back(h);
     std::vector<int> corners;  // positions in hs of the corners
     for (size_t k = 0; k < hs.size(); ++k)
       if (detail::is_corner(layout, layout.from_vertex_handle(hs[k]))) corners.push_back(static_cast<int>(k));
     const int m = static_cast<int>(corners.size());
+    auto chain_of_side = [&](int k) { return sides.chain_of_halfedge[hs[corners[k]].idx()]; };
+    if (!split_face[f]) {
+      // The face itself, its sides' split points (made by split neighbours) in its loop.
+      std::vector<int> quad;
+      std::array<int, 4> corner_ids{};
+      int next_corner = 0;
+      const auto start = std::find(hs.begin(), hs.end(), hs[corners[0]]);
+      std::rotate(hs.begin(), start, hs.end());
+      for (auto h : hs) {
+        const int v = layout.from_vertex_handle(h).idx();
+        if (detail::is_corner(layout, layout.from_vertex_handle(h))) corner_ids.at(next_corner++) = v;
+        quad.push_back(v);
+        const int chain = sides.chain_of_halfedge[h.idx()];
+        if (split_edge[chain] == layout.edge_handle(h).idx()) quad.push_back(refined.split_point[chain]);
+      }
+      for (int t = 0; t < net.mesh.num_faces(); ++t)
+        if (net.face_patch[t] == f) face_quad[t] = static_cast<int>(quads.size());
+      quads.push_back(quad);
+      refined.corners.push_back(corner_ids);
+      refined.input_face.push_back(f);
+      continue;
+    }
+    std::vector<int> corner_index;
+    const std::vector<int> loop = net.patch_boundary(f, &corner_index);
     std::vector<int> corner_at;
     for (int k : corners) corner_at.push_back(corner_index[k]);
     const std::vector<Eigen::Vector2d> loop_uv = place_on_polygon(net.mesh, loop, corner_at, regular_polygon(m));
@@ -201,24 +232,26 @@ RefinedLayout refine_to_quads(const embed::PathNetwork& input) {
       if (static_cast<int>(i) >= map.num_boundary && (best < 0 || map.uv[i].norm() < map.uv[best].norm()))
         best = static_cast<int>(i);
     }
-    centre[f] = map.vertices[best];
-    soup.points.push_back(net.mesh.position(centre[f]));  // V + C + f, in face order
+    const int centre_vertex = map.vertices[best];
+    refined.centre[f] = static_cast<int>(soup.points.size());
+    soup.points.push_back(net.mesh.position(centre_vertex));
+    landmarks.push_back(centre_vertex);
     std::vector<double> angle(m);
     for (int k = 0; k < m; ++k) {
-      const int chain = sides.chain_of_halfedge[hs[corners[k]].idx()];
-      spoke_path[{f, chain}] = cut_segment(net, f, centre[f], midpoint[chain], uv);
-      const Eigen::Vector2d d = uv.at(midpoint[chain]) - uv.at(centre[f]);
+      const int chain = chain_of_side(k);
+      spoke_path[{f, chain}] = cut_segment(net, f, centre_vertex, split_vertex[chain], uv);
+      const Eigen::Vector2d d = uv.at(split_vertex[chain]) - uv.at(centre_vertex);
       angle[k] = std::atan2(d.y(), d.x());
     }
     // Mesh faces to the quad of the corner whose sector (between the
-    // spokes to the previous side's midpoint and to its own) holds them.
+    // spokes to the previous side's split point and to its own) holds them.
     const int first_quad = static_cast<int>(quads.size());
     face_quad.resize(net.mesh.num_faces(), -1);
     for (int t = 0; t < net.mesh.num_faces(); ++t) {
       if (net.face_patch[t] != f) continue;
       Eigen::Vector2d c = Eigen::Vector2d::Zero();
       for (int v : net.mesh.face_vertices(t)) c += uv.at(v) / 3;
-      const double a = std::atan2(c.y() - uv.at(centre[f]).y(), c.x() - uv.at(centre[f]).x());
+      const double a = std::atan2(c.y() - uv.at(centre_vertex).y(), c.x() - uv.at(centre_vertex).x());
       for (int k = 0; k < m; ++k) {
         const double from = angle[(k + m - 1) % m];
         if (counter_clockwise_angle(from, a) < counter_clockwise_angle(from, angle[k])) {
@@ -229,70 +262,99 @@ RefinedLayout refine_to_quads(const embed::PathNetwork& input) {
       if (face_quad[t] < 0)
         throw std::runtime_error("layout face " + std::to_string(f) + ": a triangle lies in no quad of its split");
     }
-    // The quads: corner k, its side's vertices up to the midpoint, the
-    // midpoint, the centre, the previous side's midpoint and its vertices on.
+    // The quads: corner k, its side's vertices up to the split point, the
+    // split point, the centre, the previous side's split point and its vertices on.
     for (int k = 0; k < m; ++k) {
       std::vector<int> quad;
       auto walk_side = [&](int side, bool first_half) {
-        const int chain = sides.chain_of_halfedge[hs[corners[side]].idx()];
+        const int chain = chain_of_side(side);
         const int end = side + 1 < m ? corners[side + 1] : static_cast<int>(hs.size());
-        bool past_midpoint = false;
+        bool past_split = false;
         for (int i = corners[side]; i < end; ++i) {
           const int v = layout.from_vertex_handle(hs[i]).idx();
-          if (i > corners[side] && (first_half != past_midpoint)) quad.push_back(v);
-          if (layout.edge_handle(hs[i]).idx() == midpoint_edge[chain]) {
-            past_midpoint = true;
+          if (i > corners[side] && (first_half != past_split)) quad.push_back(v);
+          if (layout.edge_handle(hs[i]).idx() == split_edge[chain]) {
+            past_split = true;
             if (first_half) return;
           }
         }
       };
       const int prev = (k + m - 1) % m;
-      const int chain = sides.chain_of_halfedge[hs[corners[k]].idx()];
-      const int prev_chain = sides.chain_of_halfedge[hs[corners[prev]].idx()];
-      quad.push_back(layout.from_vertex_handle(hs[corners[k]]).idx());
+      const int corner = layout.from_vertex_handle(hs[corners[k]]).idx();
+      quad.push_back(corner);
       walk_side(k, true);
-      quad.push_back(num_v + chain);
-      quad.push_back(num_v + num_c + f);
-      quad.push_back(num_v + prev_chain);
+      quad.push_back(refined.split_point[chain_of_side(k)]);
+      quad.push_back(refined.centre[f]);
+      quad.push_back(refined.split_point[chain_of_side(prev)]);
       walk_side(prev, false);
       quads.push_back(quad);
+      refined.corners.push_back(
+          {corner, refined.split_point[chain_of_side(k)], refined.centre[f], refined.split_point[chain_of_side(prev)]});
       refined.input_face.push_back(f);
     }
   }
   soup.faces = quads;
   refined.layout = std::make_unique<embed::LayoutMesh>(embed::make_layout_mesh(soup));
-  refined.num_chains = num_c;
   const embed::LayoutMesh& out = *refined.layout;
 
-  // The refined network: every new edge's path, oriented along halfedge 0.
+  // The refined network: every new edge's path, oriented along halfedge 0,
+  // and the piece of the input's sides (or spokes) it belongs to.
   embed::PathNetwork& result = refined.network;
   result.layout = refined.layout.get();
-  result.landmarks = net.landmarks;
-  result.landmarks.insert(result.landmarks.end(), midpoint.begin(), midpoint.end());
-  result.landmarks.insert(result.landmarks.end(), centre.begin(), centre.end());
-  std::map<std::pair<int, int>, std::vector<int>> piece;  // (from node, to node) -> mesh path
+  result.landmarks = landmarks;
+  struct Piece {
+    std::vector<int> path;
+    int id;
+  };
+  std::map<std::pair<int, int>, Piece> piece;  // (from node, to node) -> mesh path and piece
   for (auto l_e : layout.edges()) {
     const auto h = layout.halfedge_handle(l_e, 0);
     const int a = layout.from_vertex_handle(h).idx(), b = layout.to_vertex_handle(h).idx();
     const std::vector<int>& path = net.paths[l_e.idx()];
     const int chain = sides.chain_of_halfedge[h.idx()];
-    if (midpoint_edge[chain] != l_e.idx()) {
-      piece[{a, b}] = path;
+    if (split_vertex[chain] < 0) {
+      piece[{a, b}] = {path, pieces.whole(chain)};
       continue;
     }
-    const auto at = std::find(path.begin(), path.end(), midpoint[chain]);
-    piece[{a, num_v + chain}] = std::vector<int>(path.begin(), at + 1);
-    piece[{num_v + chain, b}] = std::vector<int>(at, path.end());
+    // Halves in the chain's direction: before and after its split edge.
+    const int split_at = static_cast<int>(std::find_if(sides.halfedges[chain].begin(), sides.halfedges[chain].end(),
+                                                       [&](auto g) { return layout.edge_handle(g) == l_e; }) -
+                                          sides.halfedges[chain].begin());
+    const int split_index = static_cast<int>(std::find_if(sides.halfedges[chain].begin(), sides.halfedges[chain].end(),
+                                                          [&](auto g) { return layout.edge_handle(g).idx() == split_edge[chain]; }) -
+                                             sides.halfedges[chain].begin());
+    const bool along = sides.forward[h.idx()];  // halfedge 0 runs along the chain
+    if (split_edge[chain] != l_e.idx()) {
+      const int half = split_at < split_index ? 0 : 1;
+      piece[{a, b}] = {path, pieces.half(chain, half)};
+      continue;
+    }
+    const auto at = std::find(path.begin(), path.end(), split_vertex[chain]);
+    const int s = refined.split_point[chain];
+    piece[{a, s}] = {std::vector<int>(path.begin(), at + 1), pieces.half(chain, along ? 0 : 1)};
+    piece[{s, b}] = {std::vector<int>(at, path.end()), pieces.half(chain, along ? 1 : 0)};
   }
-  for (const auto& [key, path] : spoke_path) piece[{num_v + num_c + key.first, num_v + key.second}] = path;
+  for (const auto& [key, path] : spoke_path) {
+    const auto [f, chain] = key;
+    int k = 0;  // the side of face f on this chain
+    for (auto h : layout.fh_range(layout.face_handle(f))) {
+      if (!detail::is_corner(layout, layout.from_vertex_handle(h))) continue;
+      if (sides.chain_of_halfedge[h.idx()] == chain) break;
+      ++k;
+    }
+    piece[{refined.centre[f], refined.split_point[chain]}] = {path, pieces.spoke(f, k)};
+  }
   result.paths.assign(out.n_edges(), {});
+  refined.edge_piece.assign(out.n_edges(), -1);
   for (auto l_e : out.edges()) {
     const auto h = out.halfedge_handle(l_e, 0);
     const int a = out.from_vertex_handle(h).idx(), b = out.to_vertex_handle(h).idx();
     if (auto it = piece.find({a, b}); it != piece.end()) {
-      result.paths[l_e.idx()] = it->second;
+      result.paths[l_e.idx()] = it->second.path;
+      refined.edge_piece[l_e.idx()] = it->second.id;
     } else if (auto back = piece.find({b, a}); back != piece.end()) {
-      result.paths[l_e.idx()].assign(back->second.rbegin(), back->second.rend());
+      result.paths[l_e.idx()].assign(back->second.path.rbegin(), back->second.path.rend());
+      refined.edge_piece[l_e.idx()] = back->second.id;
     } else {
       throw std::logic_error("refine_to_quads: no path for a refined edge");
     }

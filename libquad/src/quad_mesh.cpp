@@ -3,6 +3,7 @@
 #include "quad/quad_layout_refinement.hpp"
 #include "quad/quad_relaxation.hpp"
 #include "quad/seamless_parametrization.hpp"
+#include "piece_counts.hpp"
 #include "side_chains.hpp"
 
 #include "embed/errors.hpp"
@@ -11,17 +12,13 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
 
 namespace quad {
 
 namespace {
-
-int find_root(std::vector<int>& parent, int x) {
-  while (parent[x] != x) x = parent[x] = parent[parent[x]];
-  return x;
-}
 
 double mean_original_edge_length(const embed::RefinableMesh& mesh) {
   double sum = 0, all = 0;
@@ -37,139 +34,235 @@ double mean_original_edge_length(const embed::RefinableMesh& mesh) {
   return count > 0 ? sum / count : all / mesh.num_edges();
 }
 
+/// A patch's sides, from its first corner: the chains along each (with their
+/// direction relative to the face), and its corners' layout vertices.
+struct PatchSides {
+  std::array<std::vector<int>, 4> chain;
+  std::array<std::vector<char>, 4> forward;
+  std::array<int, 4> corner_vertex{};
+};
+
+/// The sides of every face of a quad layout whose corners are given (a
+/// vertex of valence 3 on a side is a T-junction, not a corner).
+std::vector<PatchSides> patch_sides(const embed::LayoutMesh& layout, const detail::SideChains& sides,
+                                    const std::vector<std::array<int, 4>>& face_corners) {
+  std::vector<PatchSides> result(layout.n_faces());
+  for (auto l_f : layout.faces()) {
+    PatchSides& ps = result[l_f.idx()];
+    ps.corner_vertex = face_corners[l_f.idx()];
+    std::vector<OpenMesh::HalfedgeHandle> hs;
+    for (auto h : layout.fh_range(l_f)) hs.push_back(h);
+    const auto start = std::find_if(hs.begin(), hs.end(),
+                                    [&](auto h) { return layout.from_vertex_handle(h).idx() == ps.corner_vertex[0]; });
+    std::rotate(hs.begin(), start, hs.end());
+    int side = -1;
+    for (auto h : hs) {
+      const auto v = layout.from_vertex_handle(h);
+      if (side < 3 && v.idx() == ps.corner_vertex[side + 1]) ++side;
+      if (!detail::is_corner(layout, v)) continue;  // the chain goes on
+      ps.chain[side].push_back(sides.chain_of_halfedge[h.idx()]);
+      ps.forward[side].push_back(sides.forward[h.idx()]);
+    }
+    if (side != 3) throw std::logic_error("patch_sides: the corners are not in the face's order");
+  }
+  return result;
+}
+
+/// The quad mesh of a quad layout with its corners and the quads along each
+/// of its chains (fills all of `result` but the layout's split figures).
+void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::array<int, 4>>& face_corners,
+                      const std::vector<int>& chain_count, const QuadMeshOptions& options, QuadMeshResult& result);
+
 }  // namespace
 
 QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshOptions& options) {
   const auto& layout = network.layout_mesh();
-  const int num_v = static_cast<int>(layout.n_vertices());
   const int num_f = static_cast<int>(layout.n_faces());
-  const embed::RefinableMesh& mesh = network.mesh;
 
   // Per face: its sides (chain, along the chain?) from its first corner on.
   const detail::SideChains sides = detail::side_chains(layout);
   const int num_c = static_cast<int>(sides.halfedges.size());
+  const detail::PieceIds ids(layout, sides);
   std::vector<double> chain_length(num_c, 0);
   for (int c = 0; c < num_c; ++c)
     for (auto h : sides.halfedges[c]) chain_length[c] += network.path_length(layout.edge_handle(h).idx());
-  struct FaceSides {
-    std::array<int, 4> chain{}, corner_vertex{};
-    std::array<char, 4> forward{};
-  };
-  std::vector<FaceSides> face_sides(num_f);
-  bool all_quads = true;
+  std::vector<detail::FaceSideChains> faces(num_f);
+  std::vector<std::array<int, 4>> quad_corners(num_f);
+  std::vector<char> non_quad(num_f, 0);
   for (auto l_f : layout.faces()) {
-    std::vector<OpenMesh::HalfedgeHandle> corners;
-    for (auto h : layout.fh_range(l_f))
-      if (detail::is_corner(layout, layout.from_vertex_handle(h))) corners.push_back(h);
+    detail::FaceSideChains& fs = faces[l_f.idx()];
+    std::vector<int> corners;
+    for (auto h : layout.fh_range(l_f)) {
+      if (!detail::is_corner(layout, layout.from_vertex_handle(h))) continue;
+      fs.chain.push_back(sides.chain_of_halfedge[h.idx()]);
+      fs.forward.push_back(sides.forward[h.idx()]);
+      corners.push_back(layout.from_vertex_handle(h).idx());
+    }
     const int m = static_cast<int>(corners.size());
     if (m < 3)
       throw embed::InputError("layout face " + std::to_string(l_f.idx()) + " has " + std::to_string(m) +
                               " corners (vertices of valence other than 2); at least 3 are needed");
-    if (m != 4) {
-      all_quads = false;
-      continue;
-    }
-    FaceSides& fs = face_sides[l_f.idx()];
-    for (int k = 0; k < 4; ++k) {
-      fs.chain[k] = sides.chain_of_halfedge[corners[k].idx()];
-      fs.forward[k] = sides.forward[corners[k].idx()];
-      fs.corner_vertex[k] = layout.from_vertex_handle(corners[k]).idx();
-    }
-  }
-  if (!all_quads) {
-    // Made into a quad layout on the surface, then meshed as one.
-    const RefinedLayout refined = refine_to_quads(network);
-    QuadMeshResult r = make_quad_mesh(refined.network, options);
-    r.layout.split = true;
-    for (int& f : r.layout.patch_face) f = refined.input_face[f];
-    return r;
+    non_quad[l_f.idx()] = m != 4;
+    if (m == 4) std::copy(corners.begin(), corners.end(), quad_corners[l_f.idx()].begin());
   }
 
-  QuadMeshResult result;
-  QuadLayout& quad_layout = result.layout;
-  quad_layout.num_nodes = num_v;
-  for (int f = 0; f < num_f; ++f) {
-    quad_layout.patches.push_back(face_sides[f].corner_vertex);
-    quad_layout.patch_face.push_back(f);
-  }
-
-  // Chords: opposite sides of every patch carry the same count.
-  std::vector<int> parent(num_c);
-  std::iota(parent.begin(), parent.end(), 0);
-  for (const auto& fs : face_sides) {
-    parent[find_root(parent, fs.chain[0])] = find_root(parent, fs.chain[2]);
-    parent[find_root(parent, fs.chain[1])] = find_root(parent, fs.chain[3]);
-  }
-  std::vector<int> chord(num_c), root_chord(num_c, -1);
-  std::vector<double> chord_length;
-  std::vector<int> chord_members;
-  for (int c = 0; c < num_c; ++c) {
-    const int r = find_root(parent, c);
-    if (root_chord[r] == -1) {
-      root_chord[r] = static_cast<int>(chord_length.size());
-      chord_length.push_back(0);
-      chord_members.push_back(0);
-    }
-    chord[c] = root_chord[r];
-    chord_length[chord[c]] += chain_length[c];
-    ++chord_members[chord[c]];
-  }
-  result.num_chords = static_cast<int>(chord_length.size());
-  for (size_t c = 0; c < chord_length.size(); ++c) chord_length[c] /= chord_members[c];
-
-  // Counts in double first: a tiny edge length must be refused, not overflow an int.
+  // Counts: with the non-quad faces split; if their sums cannot be met, with
+  // every face split (then there are no sums).
+  const bool mixed = std::find(non_quad.begin(), non_quad.end(), 1) != non_quad.end();
+  std::vector<char> split_face = non_quad;
+  auto system = std::make_unique<detail::PieceCounts>(faces, chain_length, split_face, ids);
   constexpr double kMaxQuads = 20'000'000;
-  auto counts_for = [&](double edge_length) {
-    std::vector<int> counts(chord_length.size());
-    for (size_t c = 0; c < counts.size(); ++c)
-      counts[c] = static_cast<int>(std::clamp(std::round(chord_length[c] / edge_length), 1.0, kMaxQuads + 1));
-    return counts;
-  };
-  auto quad_count = [&](const std::vector<int>& counts) {
-    double total = 0;
-    for (const auto& fs : face_sides) total += static_cast<double>(counts[chord[fs.chain[0]]]) * counts[chord[fs.chain[1]]];
-    return total;
+  QuadMeshResult result;
+  auto counts_at = [&](double edge_length) {
+    if (auto counts = system->solve(edge_length)) return *counts;
+    split_face.assign(num_f, 1);
+    system = std::make_unique<detail::PieceCounts>(faces, chain_length, split_face, ids);
+    result.notices.push_back("the counts of the layout's quads could not be fitted to the split of its other faces: "
+                             "every face is split");
+    return *system->solve(edge_length);
   };
   double edge_length = options.edge_length > 0 ? options.edge_length : mean_original_edge_length(network.mesh);
+  const double longest = *std::max_element(chain_length.begin(), chain_length.end());
   if (options.faces > 0) {
     // The count falls as the edge length grows: bisect (in log space) for the
     // step where it crosses the request, then take the closer side.
-    double lo = 1e-6 * *std::max_element(chord_length.begin(), chord_length.end());
-    double hi = 2 * *std::max_element(chord_length.begin(), chord_length.end());
+    double lo = 1e-6 * longest, hi = 2 * longest;
     for (int it = 0; it < 100; ++it) {
       const double mid = std::sqrt(lo * hi);
-      (quad_count(counts_for(mid)) >= options.faces ? lo : hi) = mid;
+      (system->quad_count(counts_at(mid)) >= options.faces ? lo : hi) = mid;
     }
-    const double n_lo = quad_count(counts_for(lo)), n_hi = quad_count(counts_for(hi));
+    const double n_lo = system->quad_count(counts_at(lo)), n_hi = system->quad_count(counts_at(hi));
     edge_length = std::abs(n_lo - options.faces) <= std::abs(n_hi - options.faces) ? lo : hi;
   }
   result.edge_length = edge_length;
-  const std::vector<int> counts = counts_for(edge_length);
-  if (quad_count(counts) > kMaxQuads) {
+  if (longest / edge_length > kMaxQuads) {
     char message[200];
-    std::snprintf(message, sizeof(message), "edge length %g would give %.3g quads (limit %.3g)", edge_length,
-                  quad_count(counts), kMaxQuads);
+    std::snprintf(message, sizeof(message), "edge length %g would give more than %.3g quads", edge_length, kMaxQuads);
     throw embed::InputError(message);
   }
-  for (const auto& fs : face_sides) result.patch_counts.push_back({counts[chord[fs.chain[0]]], counts[chord[fs.chain[1]]]});
+  const std::vector<int> counts = counts_at(edge_length);
+  if (system->quad_count(counts) > kMaxQuads) {
+    char message[200];
+    std::snprintf(message, sizeof(message), "edge length %g would give %.3g quads (limit %.3g)", edge_length,
+                  system->quad_count(counts), kMaxQuads);
+    throw embed::InputError(message);
+  }
+  result.num_chords = system->num_classes();
+
+  if (!mixed) {
+    std::vector<int> chain_count(num_c);
+    for (int c = 0; c < num_c; ++c) chain_count[c] = counts[ids.whole(c)];
+    mesh_quad_layout(network, quad_corners, chain_count, options, result);
+    result.layout.patch_face.resize(num_f);
+    std::iota(result.layout.patch_face.begin(), result.layout.patch_face.end(), 0);
+    result.layout.face_centres.assign(num_f, -1);
+    return result;
+  }
+  // Split points: where the counts put them along a side of a quad kept
+  // whole (its grid needs them there), else halfway.
+  std::vector<char> borders_whole_quad(num_c, 0);
+  for (int f = 0; f < num_f; ++f)
+    if (!split_face[f])
+      for (int c : faces[f].chain) borders_whole_quad[c] = 1;
+  std::vector<double> fraction(num_c, -1);
+  for (int c = 0; c < num_c; ++c)
+    if (system->chain_split()[c]) {
+      const double first = counts[ids.half(c, 0)], second = counts[ids.half(c, 1)];
+      fraction[c] = borders_whole_quad[c] ? first / (first + second) : 0.5;
+    }
+  const RefinedLayout refined = refine_to_quads(network, split_face, fraction);
+  const detail::SideChains refined_sides = detail::side_chains(*refined.layout);
+  std::vector<int> chain_count(refined_sides.halfedges.size());
+  for (size_t c = 0; c < chain_count.size(); ++c)
+    chain_count[c] = counts[refined.edge_piece[refined.layout->edge_handle(refined_sides.halfedges[c][0]).idx()]];
+  mesh_quad_layout(refined.network, refined.corners, chain_count, options, result);
+  QuadLayout& ql = result.layout;
+  ql.patch_face = refined.input_face;
+  ql.split_faces = static_cast<int>(std::count(split_face.begin(), split_face.end(), 1));
+  for (int p : refined.split_point)
+    if (p >= 0) ql.side_points.push_back(p);
+  ql.face_centres = refined.centre;
+  return result;
+}
+
+namespace {
+
+void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::array<int, 4>>& face_corners,
+                      const std::vector<int>& chain_count, const QuadMeshOptions& options, QuadMeshResult& result) {
+  const auto& layout = network.layout_mesh();
+  const int num_v = static_cast<int>(layout.n_vertices());
+  const int num_f = static_cast<int>(layout.n_faces());
+  const embed::RefinableMesh& mesh = network.mesh;
+  const detail::SideChains sides = detail::side_chains(layout);
+  const int num_c = static_cast<int>(sides.halfedges.size());
+  const std::vector<PatchSides> face_sides = patch_sides(layout, sides, face_corners);
+  auto side_count = [&](int f, int k) {
+    int n = 0;
+    for (int c : face_sides[f].chain[k]) n += chain_count[c];
+    return n;
+  };
+
+  QuadLayout& quad_layout = result.layout;
+  quad_layout.num_nodes = num_v;
+  quad_layout.patches = face_corners;
+  for (int f = 0; f < num_f; ++f) {
+    if (side_count(f, 0) != side_count(f, 2) || side_count(f, 1) != side_count(f, 3))
+      throw std::logic_error("quad mesh: the counts of layout face " + std::to_string(f) + " differ on opposite sides");
+    result.patch_counts.push_back({side_count(f, 0), side_count(f, 1)});
+  }
+
+  // Along each side, where its chains begin (offsets in quads) and the
+  // layout vertex that ends each chain in the face's direction.
+  auto chain_end_vertex = [&](int c, bool forward) {
+    return forward ? layout.to_vertex_handle(sides.halfedges[c].back()).idx()
+                   : layout.from_vertex_handle(sides.halfedges[c].front()).idx();
+  };
+  auto side_offsets = [&](int f, int k) {
+    std::vector<int> offsets{0};
+    for (int c : face_sides[f].chain[k]) offsets.push_back(offsets.back() + chain_count[c]);
+    return offsets;
+  };
 
   // The seamless parametrization: patch f onto its a x b rectangle.
   const PatchMesh patch_mesh = make_patch_mesh(network);
   result.dividing_edges_split = patch_mesh.dividing_edges_split;
   std::vector<RectanglePatch> rectangles(num_f);
-  std::vector<std::array<int, 3>> chain_face_side(num_c, {-1, -1, 0});  // a face with the chain, its side, along?
+  auto rectangle_corner = [&](int f, int k) -> Eigen::Vector2d {
+    const double a = result.patch_counts[f][0], b = result.patch_counts[f][1];
+    const Eigen::Vector2d corner[4] = {{0, 0}, {a, 0}, {a, b}, {0, b}};
+    return corner[k % 4];
+  };
+  // The point `offset` quads along side k of patch f.
+  auto on_side = [&](int f, int k, int offset) -> Eigen::Vector2d {  // exact: integers
+    const double a = result.patch_counts[f][0], b = result.patch_counts[f][1], o = offset;
+    const Eigen::Vector2d point[4] = {{o, 0}, {a, o}, {a - o, b}, {0, b - o}};
+    return point[k % 4];
+  };
+  struct ChainHome {
+    int face = -1, side = -1, first = 0;  ///< a patch with the chain, its side, the chain's start offset there
+    bool forward = true;
+  };
+  std::vector<ChainHome> chain_home(num_c);
   double rectangle_area = 0, surface_area = 0;
   for (int f = 0; f < num_f; ++f) {
-    const FaceSides& fs = face_sides[f];
+    const PatchSides& ps = face_sides[f];
     RectanglePatch& r = rectangles[f];
     r.layout_face = f;
     r.width = result.patch_counts[f][0];
     r.height = result.patch_counts[f][1];
     const auto& loop = patch_mesh.boundary[f];
+    auto loop_position = [&](int v) {
+      return static_cast<int>(std::find(loop.begin(), loop.end(), network.landmarks[v]) - loop.begin());
+    };
     for (int k = 0; k < 4; ++k) {
-      r.loop_corner[k] =
-          static_cast<int>(std::find(loop.begin(), loop.end(), network.landmarks[fs.corner_vertex[k]]) - loop.begin());
-      if (chain_face_side[fs.chain[k]][0] < 0) chain_face_side[fs.chain[k]] = {f, k, fs.forward[k]};
+      r.loop_corner[k] = loop_position(ps.corner_vertex[k]);
+      const std::vector<int> offsets = side_offsets(f, k);
+      for (size_t i = 0; i < ps.chain[k].size(); ++i) {
+        const int c = ps.chain[k][i];
+        if (chain_home[c].face < 0) chain_home[c] = {f, k, offsets[i], ps.forward[k][i] != 0};
+        if (i + 1 < ps.chain[k].size())
+          r.side_nodes.push_back({loop_position(chain_end_vertex(c, ps.forward[k][i])), on_side(f, k, offsets[i + 1])});
+      }
     }
     rectangle_area += double(r.width) * r.height;
     for (int t : patch_mesh.faces[f]) surface_area += 0.5 * patch_mesh.mesh.face_area_normal(t).norm();
@@ -186,11 +279,6 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
                              " variables, more than " + std::to_string(settings.max_variables) +
                              " (the refined target has " + std::to_string(patch_mesh.mesh.num_faces()) +
                              " triangles); the quads come from the Tutte maps onto the rectangles");
-  auto rectangle_corner = [&](int f, int k) -> Eigen::Vector2d {
-    const double a = result.patch_counts[f][0], b = result.patch_counts[f][1];
-    const Eigen::Vector2d corner[4] = {{0, 0}, {a, 0}, {a, b}, {0, b}};
-    return corner[k % 4];
-  };
   auto lift = [&](int f, const Eigen::Vector2d& uv, int* hint) {
     const auto p = seamless.lift(f, uv, hint);
     if (!p)
@@ -199,8 +287,9 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
     return *p;
   };
 
-  // Points: corners, then the inner samples of every side (lifted once, in
-  // one of its patches, and shared), then the grids' interiors.
+  // Points: nodes (corners and T-junctions), then the inner samples of every
+  // chain (lifted once, in one of its patches, and shared), then the grids'
+  // interiors.
   QuadMesh& qm = result.mesh;
   auto add_point = [&](const SurfacePoint& p) {
     qm.points.push_back(p.position);
@@ -218,19 +307,28 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
   }
   std::vector<std::vector<int>> chain_points(num_c);  // inner samples, along the chain
   for (int c = 0; c < num_c; ++c) {
-    const int n = counts[chord[c]];
-    const auto [f, side, forward] = chain_face_side[c];
-    const Eigen::Vector2d from = rectangle_corner(f, forward ? side : side + 1);
-    const Eigen::Vector2d to = rectangle_corner(f, forward ? side + 1 : side);
+    const int n = chain_count[c];
+    const ChainHome& home = chain_home[c];
+    const Eigen::Vector2d start = on_side(home.face, home.side, home.first);
+    const Eigen::Vector2d end = on_side(home.face, home.side, home.first + n);
+    const Eigen::Vector2d from = home.forward ? start : end, to = home.forward ? end : start;
     int hint = -1;
-    for (int k = 1; k < n; ++k) chain_points[c].push_back(add_point(lift(f, from + (double(k) / n) * (to - from), &hint)));
+    for (int k = 1; k < n; ++k)
+      chain_points[c].push_back(add_point(lift(home.face, from + (double(k) / n) * (to - from), &hint)));
   }
   for (int f = 0; f < num_f; ++f) {
-    const FaceSides& fs = face_sides[f];
+    const PatchSides& ps = face_sides[f];
     const int a = result.patch_counts[f][0], b = result.patch_counts[f][1];
-    // Sample k of n of side `side`, counted from the side's start in the face's order.
-    auto side_point = [&](int side, int k, int n) {
-      return chain_points[fs.chain[side]][(fs.forward[side] ? k : n - k) - 1];
+    std::array<std::vector<int>, 4> offsets;
+    for (int k = 0; k < 4; ++k) offsets[k] = side_offsets(f, k);
+    // The point k quads along side `side` from its start in the face's order.
+    auto side_point = [&](int side, int k) {
+      const auto& o = offsets[side];
+      const size_t i = static_cast<size_t>(std::upper_bound(o.begin(), o.end(), k) - o.begin()) - 1;
+      const int c = ps.chain[side][i];
+      if (k == o[i]) return qm.node_points[chain_end_vertex(ps.chain[side][i - 1], ps.forward[side][i - 1])];
+      const int local = k - o[i], n = chain_count[c];
+      return chain_points[c][(ps.forward[side][i] ? local : n - local) - 1];
     };
     std::vector<int> grid(static_cast<size_t>(a + 1) * (b + 1));
     auto at = [&](int i, int j) -> int& { return grid[static_cast<size_t>(j) * (a + 1) + i]; };
@@ -238,14 +336,14 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
     for (int j = 0; j <= b; ++j) {
       for (int i = 0; i <= a; ++i) {
         const bool bottom = j == 0, top = j == b, left = i == 0, right = i == a;
-        if (bottom && left) at(i, j) = qm.node_points[fs.corner_vertex[0]];
-        else if (bottom && right) at(i, j) = qm.node_points[fs.corner_vertex[1]];
-        else if (top && right) at(i, j) = qm.node_points[fs.corner_vertex[2]];
-        else if (top && left) at(i, j) = qm.node_points[fs.corner_vertex[3]];
-        else if (bottom) at(i, j) = side_point(0, i, a);
-        else if (right) at(i, j) = side_point(1, j, b);
-        else if (top) at(i, j) = side_point(2, a - i, a);
-        else if (left) at(i, j) = side_point(3, b - j, b);
+        if (bottom && left) at(i, j) = qm.node_points[ps.corner_vertex[0]];
+        else if (bottom && right) at(i, j) = qm.node_points[ps.corner_vertex[1]];
+        else if (top && right) at(i, j) = qm.node_points[ps.corner_vertex[2]];
+        else if (top && left) at(i, j) = qm.node_points[ps.corner_vertex[3]];
+        else if (bottom) at(i, j) = side_point(0, i);
+        else if (right) at(i, j) = side_point(1, j);
+        else if (top) at(i, j) = side_point(2, a - i);
+        else if (left) at(i, j) = side_point(3, b - j);
         else at(i, j) = add_point(lift(f, Eigen::Vector2d(i, j), &hint));
       }
     }
@@ -271,7 +369,8 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
       if (uses == 1) pinned[edge.first] = pinned[edge.second] = 1;
     result.relaxation = relax_quads(qm, surface.mesh, in_surface, pinned);
   }
-  return result;
 }
+
+}  // namespace
 
 }  // namespace quad

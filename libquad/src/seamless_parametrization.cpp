@@ -42,27 +42,44 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
   const embed::RefinableMesh& mesh = patch_mesh.mesh;
   const int num_patches = static_cast<int>(patches_.size());
 
-  // Start maps: every patch onto its rectangle, each side by arc length.
+  // Start maps: every patch onto its rectangle, each side by arc length
+  // between its corners and T-junctions. A side is cut at its T-junctions
+  // into segments, each glued to one neighbour.
+  struct Segment {
+    int begin = 0, end = 0;  ///< loop positions
+    Eigen::Vector2d from, to;
+  };
+  std::vector<std::vector<Segment>> segments(num_patches);
   std::vector<DiskMap> maps;
-  std::vector<std::vector<int>> loop_side(num_patches);  // side of each loop position (-1: a corner)
-  std::unordered_map<std::uint64_t, std::pair<int, int>> side_of_edge;  // directed loop edge -> (patch, side)
+  std::vector<std::vector<int>> loop_segment(num_patches);  // segment of each loop position (-1: a corner or T-junction)
+  std::unordered_map<std::uint64_t, std::pair<int, int>> segment_of_edge;  // directed loop edge -> (patch, segment)
   for (int p = 0; p < num_patches; ++p) {
     const RectanglePatch& rect = patches_[p];
     const auto& loop = patch_mesh.boundary[rect.layout_face];
     const int n = static_cast<int>(loop.size());
-    loop_side[p].assign(n, -1);
-    for (int k = 0; k < 4; ++k) {
-      const int begin = rect.loop_corner[k];
-      const int length = (rect.loop_corner[(k + 1) % 4] - begin + n) % n;
-      for (int i = 0; i < length; ++i) {
-        side_of_edge[directed_edge_key(loop[(begin + i) % n], loop[(begin + i + 1) % n])] = {p, k};
-        if (i > 0) loop_side[p][(begin + i) % n] = k;
+    std::vector<std::pair<int, Eigen::Vector2d>> breaks;
+    for (int k = 0; k < 4; ++k) breaks.push_back({rect.loop_corner[k], rectangle_corner(rect, k)});
+    breaks.insert(breaks.end(), rect.side_nodes.begin(), rect.side_nodes.end());
+    const int first = rect.loop_corner[0];
+    std::sort(breaks.begin(), breaks.end(),
+              [&](const auto& x, const auto& y) { return (x.first - first + n) % n < (y.first - first + n) % n; });
+    loop_segment[p].assign(n, -1);
+    std::vector<int> break_at;
+    std::vector<Eigen::Vector2d> break_uv;
+    for (size_t i = 0; i < breaks.size(); ++i) {
+      const auto& [begin, from] = breaks[i];
+      const auto& [end, to] = breaks[(i + 1) % breaks.size()];
+      const int s = static_cast<int>(segments[p].size());
+      segments[p].push_back({begin, end, from, to});
+      const int length = (end - begin + n) % n;
+      for (int j = 0; j < length; ++j) {
+        segment_of_edge[directed_edge_key(loop[(begin + j) % n], loop[(begin + j + 1) % n])] = {p, s};
+        if (j > 0) loop_segment[p][(begin + j) % n] = s;
       }
+      break_at.push_back(begin);
+      break_uv.push_back(from);
     }
-    const std::vector<Eigen::Vector2d> loop_uv =
-        place_on_polygon(mesh, loop, {rect.loop_corner.begin(), rect.loop_corner.end()},
-                         {rectangle_corner(rect, 0), rectangle_corner(rect, 1), rectangle_corner(rect, 2),
-                          rectangle_corner(rect, 3)});
+    const std::vector<Eigen::Vector2d> loop_uv = place_on_polygon(mesh, loop, break_at, break_uv);
     maps.push_back(map_disk(mesh, patch_mesh.faces[rect.layout_face], loop, loop_uv));
     uniform_weight_patches_ += maps.back().weights == DiskMapWeights::Uniform;
     if (maps.back().folded > 0)
@@ -71,23 +88,23 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
                                " triangles even with uniform weights");
   }
 
-  // Transitions: side k of patch p is glued to the side of the patch across
-  // its first edge; the motion takes p's side onto that side, reversed.
-  std::vector<std::array<int, 4>> partner_patch(num_patches), partner_side(num_patches);
-  std::vector<std::array<Motion, 4>> transition(num_patches);
+  // Transitions: segment s of patch p is glued to the segment of the patch
+  // across its first edge; the motion takes p's segment onto that one, reversed.
+  std::vector<std::vector<int>> partner_patch(num_patches);
+  std::vector<std::vector<Motion>> transition(num_patches);
   for (int p = 0; p < num_patches; ++p) {
     const auto& loop = patch_mesh.boundary[patches_[p].layout_face];
     const int n = static_cast<int>(loop.size());
-    for (int k = 0; k < 4; ++k) {
-      const int begin = patches_[p].loop_corner[k];
-      const auto it = side_of_edge.find(directed_edge_key(loop[(begin + 1) % n], loop[begin]));
-      partner_patch[p][k] = partner_side[p][k] = -1;
-      if (it == side_of_edge.end()) continue;  // the boundary of a disk layout
+    partner_patch[p].assign(segments[p].size(), -1);
+    transition[p].resize(segments[p].size());
+    for (size_t s = 0; s < segments[p].size(); ++s) {
+      const Segment& seg = segments[p][s];
+      const auto it = segment_of_edge.find(directed_edge_key(loop[(seg.begin + 1) % n], loop[seg.begin]));
+      if (it == segment_of_edge.end()) continue;  // the boundary of a disk layout
       const auto [q, j] = it->second;
-      partner_patch[p][k] = q;
-      partner_side[p][k] = j;
-      const Eigen::Vector2d p0 = rectangle_corner(patches_[p], k), p1 = rectangle_corner(patches_[p], k + 1);
-      const Eigen::Vector2d q0 = rectangle_corner(patches_[q], j + 1), q1 = rectangle_corner(patches_[q], j);
+      partner_patch[p][s] = q;
+      const Eigen::Vector2d p0 = seg.from, p1 = seg.to;
+      const Eigen::Vector2d q0 = segments[q][j].to, q1 = segments[q][j].from;
       if ((p1 - p0).squaredNorm() != (q1 - q0).squaredNorm())
         throw std::runtime_error("layout faces " + std::to_string(patches_[p].layout_face) + " and " +
                                  std::to_string(patches_[q].layout_face) + " give their common side " +
@@ -97,7 +114,7 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
       for (m.turns = 0; m.turns < 4; ++m.turns)
         if ((quarter_turn(m.turns) * (p1 - p0) - (q1 - q0)).squaredNorm() < 1e-18) break;
       m.offset = q0 - quarter_turn(m.turns) * p0;
-      transition[p][k] = m;
+      transition[p][s] = m;
     }
   }
 
@@ -114,7 +131,7 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
     sources[p].resize(map.vertices.size());
     for (size_t lv = 0; lv < map.vertices.size(); ++lv) {
       CornerSource& source = sources[p][lv];
-      const int side = lv < static_cast<size_t>(map.num_boundary) ? loop_side[p][lv] : -2;
+      const int side = lv < static_cast<size_t>(map.num_boundary) ? loop_segment[p][lv] : -2;
       const bool pinned = side == -1 || (side >= 0 && partner_patch[p][side] < 0);
       if (pinned) {
         source.offset = map.uv[lv];
@@ -164,7 +181,7 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
       const int across = mesh.face(embed::RefinableMesh::twin(mesh.find_halfedge(a, b)));
       neighbours_[t][k] = across == embed::RefinableMesh::kInvalid ? -1 : face_triangle[across];
       if (neighbours_[t][k] >= 0 && triangle_patch_[neighbours_[t][k]] != triangle_patch_[t]) {
-        const auto [p, side] = side_of_edge.at(directed_edge_key(a, b));
+        const auto [p, side] = segment_of_edge.at(directed_edge_key(a, b));
         crossing_[t][k] = transition[p][side];
       }
     }

@@ -48,4 +48,27 @@ inline SideChains side_chains(const embed::LayoutMesh& layout) {
   return s;
 }
 
+/// Numbers for the pieces a quad layout's sides are cut into, shared by the
+/// count solver and the split (quad_layout_refinement.hpp): a whole chain c,
+/// half h (0 from the chain's start) of a chain split at one point, and the
+/// spoke of a split face f from its centre to the split point of its k-th
+/// side (sides in the face's halfedge order, from its first corner).
+struct PieceIds {
+  PieceIds(const embed::LayoutMesh& layout, const SideChains& sides)
+      : num_chains(static_cast<int>(sides.halfedges.size())) {
+    int next = 3 * num_chains;
+    for (auto f : layout.faces()) {
+      first_spoke.push_back(next);
+      for (auto h : layout.fh_range(f)) next += is_corner(layout, layout.from_vertex_handle(h));
+    }
+    count = next;
+  }
+  int whole(int chain) const { return chain; }
+  int half(int chain, int h) const { return num_chains + 2 * chain + h; }
+  int spoke(int face, int k) const { return first_spoke[face] + k; }
+  int num_chains;
+  std::vector<int> first_spoke;
+  int count = 0;  ///< all ids are below this
+};
+
 }  // namespace quad::detail

@@ -51,7 +51,7 @@ std::vector<std::vector<int>> read_obj_faces(const std::string& path, int* num_v
 
 }  // namespace
 
-TEST_CASE("quadmesh: the bundled example gives a closed quad mesh with one patch per split face", "[apps]") {
+TEST_CASE("quadmesh: the bundled fish gives a closed quad mesh, its quads kept whole, its other faces split", "[apps]") {
   TempDir dir;
   const std::string out = dir.file("out");
   const auto r = run("--layout " + kExample + "fish_layout.obj " + kExample + "fish.obj --algo kraevoy --out " + out, dir);
@@ -66,10 +66,10 @@ TEST_CASE("quadmesh: the bundled example gives a closed quad mesh with one patch
   int num_vertices = 0;
   const auto faces = read_obj_faces((fs::path(out) / "quads.obj").string(), &num_vertices);
   REQUIRE(report["quad_count"].get<size_t>() == faces.size());
-  // The fish layout has 8 triangles, 100 quads and 4 pentagons: split into
-  // 8*3 + 100*4 + 4*5 quad patches.
-  REQUIRE(report["patch_count"] == 444);
-  REQUIRE(report["quad_layout"]["split_ngons"] == true);
+  // The fish layout has 8 triangles, 100 quads and 4 pentagons: the quads
+  // kept whole, the others split, 100 + 8*3 + 4*5 quad patches.
+  REQUIRE(report["patch_count"] == 144);
+  REQUIRE(report["quad_layout"]["split_faces"] == 12);
   // Closed surface of genus 0: V - E + F = 2, each edge in two quads.
   std::map<std::pair<int, int>, int> uses;
   for (const auto& f : faces) {
@@ -80,7 +80,7 @@ TEST_CASE("quadmesh: the bundled example gives a closed quad mesh with one patch
   REQUIRE(num_vertices - static_cast<long>(uses.size()) + static_cast<long>(faces.size()) == 2);
   // The valences against quads.obj itself; the quality figures against
   // bounds the fish meets today with margin (kraevoy, default edge length:
-  // 37 of 1132 quads inverted, mean scaled Jacobian 0.69, Hausdorff 0.027).
+  // 34 of 1168 quads inverted, mean scaled Jacobian 0.75, Hausdorff 0.026).
   std::map<int, int> valence;
   for (const auto& f : faces)
     for (int v : f) ++valence[v];

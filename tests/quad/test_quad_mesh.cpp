@@ -66,7 +66,14 @@ void check_structure(const quad::QuadMeshResult& r, const LayoutMesh& layout, bo
   const auto& ql = r.layout;
   const int num_patches = static_cast<int>(ql.patches.size());
   int expected_patches = 0;
-  for (auto f : layout.faces()) expected_patches += ql.split ? static_cast<int>(layout.valence(f)) : 1;
+  // A face is split into one patch per corner (its non-quads, or all when the counts ask for it).
+  int split = 0;
+  for (auto f : layout.faces()) {
+    const bool is_split = ql.face_centres[f.idx()] >= 0;
+    split += is_split;
+    expected_patches += is_split ? static_cast<int>(layout.valence(f)) : 1;
+  }
+  REQUIRE(split == ql.split_faces);
   REQUIRE(num_patches == expected_patches);
   std::vector<std::vector<int>> quads_of(num_patches);
   for (size_t i = 0; i < m.quads.size(); ++i) quads_of[m.quad_patch[i]].push_back(static_cast<int>(i));
@@ -105,7 +112,7 @@ void check_structure(const quad::QuadMeshResult& r, const LayoutMesh& layout, bo
   }
 
   // Patch adjacency: in the unsplit case it must be the layout's face adjacency.
-  if (!ql.split) {
+  if (ql.split_faces == 0) {
     std::set<std::pair<int, int>> adjacent, expected;
     for (const auto& [e, p] : patch_of_directed) {
       auto it = patch_of_directed.find({e.second, e.first});
@@ -125,12 +132,22 @@ void check_structure(const quad::QuadMeshResult& r, const LayoutMesh& layout, bo
     if (layout.is_boundary(v) || layout.valence(v) == 2) continue;  // valence 2: not a corner
     REQUIRE(valence[m.node_points[v.idx()]] == static_cast<int>(layout.valence(v)));
   }
-  if (ql.split) {
-    const int nv = static_cast<int>(layout.n_vertices()), ne = static_cast<int>(layout.n_edges());
-    for (auto e : layout.edges())
-      if (!layout.is_boundary(e)) REQUIRE(valence[m.node_points[nv + e.idx()]] == 4);
-    for (auto f : layout.faces())
-      REQUIRE(valence[m.node_points[nv + ne + f.idx()]] == static_cast<int>(layout.valence(f)));
+  if (ql.split_faces > 0) {
+    // Split points on the sides are regular (two quads of a split face, two
+    // of its neighbour), centres have the face's valence; quads kept whole
+    // stay whole: their patch's corners are the face's own.
+    for (int node : ql.side_points) REQUIRE(valence[m.node_points[node]] == 4);
+    for (auto f : layout.faces()) {
+      if (ql.face_centres[f.idx()] >= 0) {
+        REQUIRE(valence[m.node_points[ql.face_centres[f.idx()]]] == static_cast<int>(layout.valence(f)));
+      } else {
+        const auto p = std::find(ql.patch_face.begin(), ql.patch_face.end(), f.idx()) - ql.patch_face.begin();
+        std::set<int> own, corners(ql.patches[p].begin(), ql.patches[p].end());
+        for (auto v : layout.fv_range(f))
+          if (layout.is_boundary(v) || layout.valence(v) != 2) own.insert(v.idx());
+        REQUIRE(corners == own);
+      }
+    }
   }
 }
 
@@ -210,7 +227,7 @@ TEST_CASE("make_quad_mesh: cube layout on a sphere", "[quad]") {
   options.edge_length = 0.2;
   const auto r = quad::make_quad_mesh(e.network, options);
   check_structure(r, e.layout, false);
-  REQUIRE(!r.layout.split);
+  REQUIRE(r.layout.split_faces == 0);
   REQUIRE(r.num_chords == 3);  // a cube has three belts of parallel edges
   // Cube edges on the unit sphere are about acos(1/3) = 1.23 long: 6 quads each.
   for (const auto& c : r.patch_counts) REQUIRE(c == std::array<int, 2>{6, 6});
@@ -267,13 +284,43 @@ TEST_CASE("make_quad_mesh: triangle layout through the n-gon split", "[quad]") {
   quad::QuadMeshOptions options;
   options.edge_length = 0.15;
   const auto r = quad::make_quad_mesh(e.network, options);
-  REQUIRE(r.layout.split);
+  REQUIRE(r.layout.split_faces == static_cast<int>(e.layout.n_faces()));
   check_structure(r, e.layout, false);
   REQUIRE(r.layout.patches.size() == 12);
   const auto quality = quad::measure_quality(r.mesh, 12, e.network.mesh, e.network.face_patch);
   REQUIRE(quality.flipped_quads == 0);
   // Valence 3 at the 4 landmarks and the 4 face centres, 4 elsewhere.
   REQUIRE(quality.irregular_valences == std::vector<std::pair<int, int>>{{3, 8}});
+}
+
+TEST_CASE("make_quad_mesh: a mixed layout keeps its quads whole and splits only its triangles", "[quad]") {
+  // The cube with one face cut into two triangles: 5 quads kept, 2 x 3 quads
+  // from the split, T-junctions on the 4 sides the triangles share with quads.
+  PolygonSoup layout = shapes::cube_layout();
+  const std::vector<int> quad = layout.faces.back();
+  layout.faces.pop_back();
+  layout.faces.push_back({quad[0], quad[1], quad[2]});
+  layout.faces.push_back({quad[0], quad[2], quad[3]});
+  const PolygonSoup sphere = shapes::icosphere(10);
+  const Embedded e = embed_greedy_on(sphere, layout);
+  for (int faces : {300, 1200}) {
+    INFO(faces << " quads asked");
+    quad::QuadMeshOptions options;
+    options.faces = faces;
+    const auto r = quad::make_quad_mesh(e.network, options);
+    REQUIRE(r.layout.split_faces == 2);
+    REQUIRE(r.layout.patches.size() == 5 + 6);
+    REQUIRE(r.layout.side_points.size() == 5);  // the diagonal and the four sides
+    check_structure(r, e.layout, false);
+    REQUIRE(count_inverted_against_target(r.mesh, e.embedding->mesh()) == 0);
+    const auto quality = quad::measure_quality(r.mesh, 11, e.network.mesh, e.network.face_patch);
+    REQUIRE(quality.degenerate_quads == 0);
+    // Irregular vertices: the cube's 8 corners (valence 3, one 4 where the
+    // diagonal ends... counted from the mesh) and the two triangle centres (3).
+    int irregular = 0;
+    for (const auto& [valence, count] : quality.irregular_valences) irregular += count;
+    REQUIRE(irregular <= 8 + 2);
+  }
 }
 
 TEST_CASE("make_quad_mesh: valence-2 vertices are not corners", "[quad]") {
@@ -300,7 +347,7 @@ TEST_CASE("make_quad_mesh: valence-2 vertices are not corners", "[quad]") {
   quad::QuadMeshOptions options;
   options.edge_length = 0.2;
   const auto r = quad::make_quad_mesh(e.network, options);
-  REQUIRE(!r.layout.split);
+  REQUIRE(r.layout.split_faces == 0);
   check_structure(r, e.layout, false);
   REQUIRE(r.num_chords == 3);
   REQUIRE(r.layout.patches.size() == 6);
@@ -347,7 +394,7 @@ TEST_CASE("make_quad_mesh: no inverted quads with cube layouts on a sphere, an e
     quad::QuadMeshOptions options;
     options.faces = 600;
     const auto r = quad::make_quad_mesh(e.network, options);
-    REQUIRE(!r.layout.split);
+    REQUIRE(r.layout.split_faces == 0);
     check_structure(r, e.layout, false);
     REQUIRE(count_inverted_against_target(r.mesh, e.embedding->mesh()) == 0);
     const auto quality = quad::measure_quality(r.mesh, 6, e.network.mesh, e.network.face_patch);
@@ -558,7 +605,7 @@ TEST_CASE("make_quad_mesh: the bundled hands, one quad patch per layout face and
     REQUIRE(check_patches(embedding, compute_patches(embedding)).empty());
     const PathNetwork network = make_path_network(embedding);
     const auto r = quad::make_quad_mesh(network);
-    REQUIRE(!r.layout.split);
+    REQUIRE(r.layout.split_faces == 0);
     check_structure(r, problem.layout, false);
     REQUIRE(count_inverted_against_target(r.mesh, embedding.mesh()) == 0);
     const auto quality = quad::measure_quality(r.mesh, 78, network.mesh, network.face_patch);

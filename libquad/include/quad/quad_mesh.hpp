@@ -13,7 +13,8 @@
 // Bunny layout's twenty-gons) is still a quad. A layout with other faces is
 // first made into a quad layout on the surface: every n-gon split into n
 // quads around a centre point (quad_layout_refinement.hpp), as one
-// Catmull-Clark step would.
+// Catmull-Clark step would, and its quads kept whole (their sides next to a
+// split face get a T-junction, whose position the counts choose).
 #include "embed/path_network.hpp"
 
 #include <Eigen/Core>
@@ -34,15 +35,20 @@ struct QuadMeshOptions {
   bool relax = true;
 };
 
-/// The quad layout the mesh is built on: the input layout, or its n-gon split.
+/// The quad layout the mesh is built on: the input layout, with its faces
+/// other than quads split (quad_layout_refinement.hpp).
 struct QuadLayout {
-  bool split = false;  ///< whether the n-gon split was applied
-  /// Corners of every sub-patch, counter-clockwise, as node ids: layout
-  /// vertex v is v; in a split layout, the midpoint of side chain c is V + c
-  /// and the centre of layout face f is V + C + f (C chains; without
-  /// valence-2 vertices chain e is layout edge e, so C = E).
+  /// Input faces split into quads; 0: the layout itself. Normally its
+  /// non-quad faces; all faces when the counts cannot be made to fit
+  /// otherwise (a notice then says so).
+  int split_faces = 0;
+  /// Corners of every patch, counter-clockwise, as node ids: layout vertex
+  /// v is v, then the split points on the input's sides, then the centres of
+  /// the split faces (numbered as in RefinedLayout).
   std::vector<std::array<int, 4>> patches;
-  std::vector<int> patch_face;  ///< layout face each sub-patch lies in
+  std::vector<int> patch_face;  ///< layout face each patch lies in
+  std::vector<int> side_points;   ///< nodes put on the input's sides by the split
+  std::vector<int> face_centres;  ///< per input face: its centre node, -1 if not split
   int num_nodes = 0;
 };
 
@@ -67,7 +73,7 @@ struct QuadMeshResult {
   QuadLayout layout;
   /// Per sub-patch: quads along its sides 0-1 / 3-2 and along 1-2 / 0-3.
   std::vector<std::array<int, 2>> patch_counts;
-  int num_chords = 0;
+  int num_chords = 0;  ///< classes of sides with one count
   double edge_length = 0;  ///< the edge length the counts were chosen from
   int uniform_weight_patches = 0;  ///< patches whose mean-value map folded
   int dividing_edges_split = 0;

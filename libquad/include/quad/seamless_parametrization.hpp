@@ -24,11 +24,14 @@ namespace quad {
 
 /// One patch's rectangle: layout face, the positions in its boundary loop
 /// (PatchMesh::boundary) of the rectangle's corners (0,0), (width,0),
-/// (width,height), (0,height), counter-clockwise, and the size in quads.
+/// (width,height), (0,height), counter-clockwise, and the size in quads;
+/// T-junctions (loop position, point on a side at an integer position),
+/// where a side meets two neighbours.
 struct RectanglePatch {
   int layout_face = -1;
   std::array<int, 4> loop_corner{};
   int width = 1, height = 1;
+  std::vector<std::pair<int, Eigen::Vector2d>> side_nodes;
 };
 
 struct SeamlessSettings {
