@@ -130,7 +130,7 @@ int main(int argc, char** argv) {
       if (!m->embedded.complete || !embed::has_valid_patches(*m->embedding))
         throw embed::InputError("cannot embed layout '" + (is_a || layout_b.empty() ? layout : layout_b) +
                                 "' into '" + m->target_path + "' with " + algo + ": " +
-                                apps::incomplete_reason(m->embedded));
+                                embed::incomplete_reason(m->embedded));
       m->network = embed::make_path_network(*m->embedding);
       if (!no_smooth) m->smoothing = quad::smooth_paths(m->network);
       say(std::string("embedded the layout into ") + (is_a ? "A" : "B") + ", cost " + std::to_string(m->embedded.cost) +

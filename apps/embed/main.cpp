@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
       std::cout << ", " << outcome.seconds << " s" << (outcome.interrupted ? " (interrupted)" : "") << "\nwrote "
                 << out_dir << "/\n";
     }
-    if (!outcome.complete) std::cerr << "error: " << apps::incomplete_reason(outcome) << '\n';
+    if (!outcome.complete) std::cerr << "error: " << embed::incomplete_reason(outcome) << '\n';
     if (outcome.interrupted) return 128 + io::interrupt_signal();
     if (!outcome.complete) return kNoEmbedding;
     if (!patch_problems.empty()) {

@@ -81,20 +81,6 @@ Json smoothing_json(const quad::SmoothingOptions& options, const quad::Smoothing
           {"seconds", r.seconds}};
 }
 
-std::string incomplete_reason(const embed::EmbedResult& r) {
-  if (r.complete) return {};
-  if (r.invalid_patches)
-    return "the embedding puts the target boundary inside a layout face (check the landmarks and the layout's "
-           "orientation)";
-  if (r.greedy)
-    return "no complete embedding: " + std::to_string(r.missing_edges.size()) +
-           " layout edges are blocked (try --algo bnb)";
-  if (r.interrupted) return "no complete embedding found before the interrupt";
-  if (r.timed_out) return "no complete embedding found within the time limit";
-  return "no insertion order gives a valid embedding (edges blocked, or the target boundary inside a layout "
-         "face): check the landmarks and the layout's orientation";
-}
-
 Json inputs_json(const embed::ProblemOptions& options, const embed::Problem& problem) {
   return {{"layout", options.layout_path},
           {"target", options.target_path},

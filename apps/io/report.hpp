@@ -42,9 +42,6 @@ Json smoothing_json(const quad::SmoothingOptions& options, const quad::Smoothing
 /// Input files and the topology of both meshes.
 Json inputs_json(const embed::ProblemOptions& options, const embed::Problem& problem);
 
-/// Why an embedding is not complete, for the error line (empty if it is).
-std::string incomplete_reason(const embed::EmbedResult& r);
-
 /// Writes `report` indented. @throw std::runtime_error naming the file.
 void write_json(const std::filesystem::path& path, const Json& report);
 

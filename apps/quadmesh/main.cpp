@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
     io::abort_on_interrupt();
     if (!embedded.complete) {
       std::cerr << "error: cannot embed layout '" << options->layout_path << "' into '" << options->target_path
-                << "': " << apps::incomplete_reason(embedded) << '\n';
+                << "': " << embed::incomplete_reason(embedded) << '\n';
       return kInvalidInput;
     }
     const auto patch_problems = embed::check_patches(embedding, embed::compute_patches(embedding));

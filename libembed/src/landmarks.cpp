@@ -24,6 +24,17 @@
 
 namespace embed {
 
+namespace {
+
+void check_landmark_count(const std::vector<int>& ids, int num_layout_vertices, const std::string& source) {
+  if (num_layout_vertices >= 0 && static_cast<int>(ids.size()) != num_layout_vertices)
+    throw InputError(source + ": has " + std::to_string(ids.size()) + " landmarks but the layout has " +
+                     std::to_string(num_layout_vertices) + " vertices");
+  if (ids.empty()) throw InputError(source + ": contains no landmarks");
+}
+
+}  // namespace
+
 std::vector<int> read_landmark_file(const std::string& path, int num_layout_vertices,
                                     int num_target_vertices) {
   detail::require_regular_file(path);
@@ -65,11 +76,17 @@ std::vector<int> read_landmark_file(const std::string& path, int num_layout_vert
            std::to_string(num_target_vertices) + " vertices)");
     ids.push_back(static_cast<int>(id));
   }
-  if (num_layout_vertices >= 0 && static_cast<int>(ids.size()) != num_layout_vertices)
-    throw InputError(path + ": has " + std::to_string(ids.size()) + " landmarks but the layout has " +
-                     std::to_string(num_layout_vertices) + " vertices");
-  if (ids.empty()) throw InputError(path + ": contains no landmarks");
+  check_landmark_count(ids, num_layout_vertices, path);
   return ids;
+}
+
+void check_landmark_ids(const std::vector<int>& ids, int num_layout_vertices, int num_target_vertices,
+                        const std::string& source) {
+  check_landmark_count(ids, num_layout_vertices, source);
+  for (size_t i = 0; i < ids.size(); ++i)
+    if (ids[i] < 0 || ids[i] >= num_target_vertices)
+      throw InputError(source + ": landmark " + std::to_string(i) + ": vertex index " + std::to_string(ids[i]) +
+                       " out of range (target has " + std::to_string(num_target_vertices) + " vertices)");
 }
 
 void check_landmarks(const std::vector<int>& landmarks, const RefinableMesh& target, const std::string& source) {

@@ -58,11 +58,18 @@ double opposed_area_fraction_as_used(const Problem& problem) {
 }
 
 Problem load_problem(const ProblemOptions& options) {
+  PolygonSoup target = read_polygon_soup(options.target_path);
+  return make_problem(std::move(target), read_polygon_soup(options.layout_path), options);
+}
+
+Problem make_problem(PolygonSoup target, PolygonSoup layout, const ProblemOptions& options) {
   Problem problem;
-  problem.target_soup = read_polygon_soup(options.target_path);
+  problem.target_soup = std::move(target);
   problem.target_topology = validate_target(problem.target_soup);
-  problem.layout_soup = read_polygon_soup(options.layout_path);
+  problem.layout_soup = std::move(layout);
   problem.layout_topology = validate_layout(problem.layout_soup);
+  const std::string& layout_name = problem.layout_soup.source;
+  const std::string& target_name = problem.target_soup.source;
 
   const SurfaceTopology& t = problem.target_topology;
   const SurfaceTopology& l = problem.layout_topology;
@@ -71,15 +78,15 @@ Problem load_problem(const ProblemOptions& options) {
       return std::string(s.is_closed() ? "closed" : "a disk") + ", Euler characteristic " +
              std::to_string(s.euler_characteristic());
     };
-    throw InputError(options.layout_path + ": layout is " + describe(l) + " but target " +
-                     options.target_path + " is " + describe(t) + "; they must match");
+    throw InputError(layout_name + ": layout is " + describe(l) + " but target " + target_name + " is " +
+                     describe(t) + "; they must match");
   }
 
   problem.target = RefinableMesh(problem.target_soup);
   problem.layout = make_layout_mesh(problem.layout_soup);
   const int num_layout_vertices = static_cast<int>(problem.layout_soup.points.size());
   if (num_layout_vertices > problem.target.num_vertices())
-    throw InputError(options.layout_path + ": layout has " + std::to_string(num_layout_vertices) +
+    throw InputError(layout_name + ": layout has " + std::to_string(num_layout_vertices) +
                      " vertices, more than the target's " +
                      std::to_string(problem.target.num_vertices()));
 
@@ -87,6 +94,11 @@ Problem load_problem(const ProblemOptions& options) {
     problem.landmarks = read_landmark_file(options.landmarks_path, num_layout_vertices,
                                            problem.target.num_vertices());
     check_landmarks(problem.landmarks, problem.target, options.landmarks_path);
+  } else if (!options.landmarks.empty()) {
+    const std::string source = "landmarks";
+    check_landmark_ids(options.landmarks, num_layout_vertices, problem.target.num_vertices(), source);
+    problem.landmarks = options.landmarks;
+    check_landmarks(problem.landmarks, problem.target, source);
   } else {
     const Box target_box = bounding_box(problem.target_soup.points);
     std::vector<Eigen::Vector3d> layout_points = problem.layout_soup.points;

@@ -51,4 +51,18 @@ EmbedResult run_embedding(Embedding& embedding, const EmbedSettings& settings) {
   return result;
 }
 
+std::string incomplete_reason(const EmbedResult& r) {
+  if (r.complete) return {};
+  if (r.invalid_patches)
+    return "the embedding puts the target boundary inside a layout face (check the landmarks and the layout's "
+           "orientation)";
+  if (r.greedy)
+    return "no complete embedding: " + std::to_string(r.missing_edges.size()) +
+           " layout edges are blocked (try --algo bnb)";
+  if (r.interrupted) return "no complete embedding found before the interrupt";
+  if (r.timed_out) return "no complete embedding found within the time limit";
+  return "no insertion order gives a valid embedding (edges blocked, or the target boundary inside a layout "
+         "face): check the landmarks and the layout's orientation";
+}
+
 }  // namespace embed

@@ -17,6 +17,12 @@ class RefinableMesh;
 std::vector<int> read_landmark_file(const std::string& path, int num_layout_vertices,
                                     int num_target_vertices);
 
+/// Refuses landmarks given as ids (not read from a file) whose count is not
+/// `num_layout_vertices` or that name no target vertex, with the messages
+/// of read_landmark_file. @throw InputError starting with `source`.
+void check_landmark_ids(const std::vector<int>& ids, int num_layout_vertices, int num_target_vertices,
+                        const std::string& source);
+
 /// Refuses a target vertex used by two landmarks and landmarks on the
 /// target boundary. @throw InputError starting with `source` (the file).
 void check_landmarks(const std::vector<int>& landmarks, const RefinableMesh& target, const std::string& source);

@@ -20,7 +20,10 @@ enum class OrientationPolicy {
 struct ProblemOptions {
   std::string target_path;
   std::string layout_path;
-  std::string landmarks_path;  ///< empty: snap layout vertices to nearest target vertices
+  std::string landmarks_path;  ///< empty: `landmarks`, or else snap layout vertices to nearest target vertices
+  /// Target vertex per layout vertex, given directly (the Python module's
+  /// arrays); used when `landmarks_path` is empty and this is not.
+  std::vector<int> landmarks;
   OrientationPolicy orientation = OrientationPolicy::Auto;
   /// Before snapping, move and scale the layout so that its bounding box has
   /// the target's centre and diagonal (for layouts made in another frame).
@@ -52,8 +55,16 @@ struct Problem {
 /// embedding is the layout's mirror image.
 double opposed_area_fraction_as_used(const Problem& problem);
 
+/// Reads target and layout from `options.target_path` and `layout_path`,
+/// then make_problem.
 /// @throw InputError naming the file and element of the first problem.
 Problem load_problem(const ProblemOptions& options);
+
+/// The checks and landmark placement of load_problem on meshes already in
+/// memory (their `source` names them in messages); the paths in `options`
+/// are not read, except `landmarks_path`.
+/// @throw InputError naming the mesh (or landmark file) and element of the first problem.
+Problem make_problem(PolygonSoup target, PolygonSoup layout, const ProblemOptions& options);
 
 /// Fraction of the layout's face area, with each face placed at its
 /// landmarks, whose vector area points against the target's vertex normals.

@@ -41,4 +41,7 @@ struct EmbedResult {
 /// return it holds the result.
 EmbedResult run_embedding(Embedding& embedding, const EmbedSettings& settings);
 
+/// Why an embedding is not complete, for the error line (empty if it is).
+std::string incomplete_reason(const EmbedResult& r);
+
 }  // namespace embed
