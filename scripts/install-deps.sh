@@ -9,6 +9,7 @@ packages=(
   libopenmesh-dev libeigen3-dev libvtk9-dev libtinygltf-dev
   catch2 nlohmann-json3-dev libcli11-dev
   xvfb xauth
+  python3-dev python3-venv python3-pip
   snakemake
 )
 

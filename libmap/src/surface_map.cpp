@@ -18,17 +18,14 @@
 namespace map {
 
 namespace {
-
 using Kernel = CGAL::Simple_cartesian<double>;
 using Triangles = std::vector<Kernel::Triangle_3>;
 using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, CGAL::AABB_triangle_primitive<Kernel, Triangles::const_iterator>>>;
-
 Kernel::Point_3 cgal_point(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+}  // namespace
 
-/// Finds points of the refined surface on the original mesh they lie on.
-class Locator {
-public:
-  explicit Locator(const embed::RefinableMesh& mesh) : mesh_(mesh) {
+struct SurfaceLocator::Impl {
+  explicit Impl(const embed::RefinableMesh& mesh) : mesh_(mesh) {
     for (int f = 0; f < mesh.num_faces(); ++f) {
       const auto v = mesh.face_vertices(f);
       triangles_.emplace_back(cgal_point(mesh.position(v[0])), cgal_point(mesh.position(v[1])),
@@ -54,11 +51,16 @@ public:
     return s;
   }
 
-private:
   const embed::RefinableMesh& mesh_;
   Triangles triangles_;
   Tree tree_;
 };
+
+SurfaceLocator::SurfaceLocator(const embed::RefinableMesh& mesh) : impl_(std::make_unique<Impl>(mesh)) {}
+SurfaceLocator::~SurfaceLocator() = default;
+SurfacePoint SurfaceLocator::locate(const Eigen::Vector3d& p) const { return impl_->locate(p); }
+
+namespace {
 
 /// The surface point at mesh vertex v.
 SurfacePoint at_vertex(const embed::RefinableMesh& mesh, int v) {
@@ -98,7 +100,7 @@ VertexMap one_way(const embed::PathNetwork& from, const embed::RefinableMesh& fr
   for (size_t i = 0; i < from.landmarks.size(); ++i) {
     m.image[from.landmarks[i]] = at_vertex(to_mesh, to.landmarks[i]);
   }
-  const Locator locator(to_mesh);
+  const SurfaceLocator locator(to_mesh);
   for (size_t e = 0; e < from.paths.size(); ++e) {
     const auto& path = from.paths[e];
     const auto t = arc_fractions(from.mesh, path);

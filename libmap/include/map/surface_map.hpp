@@ -9,6 +9,7 @@
 #include "embed/path_network.hpp"
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,19 @@ namespace map {
 struct SurfacePoint {
   int face = -1;
   Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();
+};
+
+/// The closest point of a triangle mesh to a position (CGAL AABB tree), as a
+/// face and barycentric coordinates; keeps a reference to `mesh`.
+class SurfaceLocator {
+public:
+  explicit SurfaceLocator(const embed::RefinableMesh& mesh);
+  ~SurfaceLocator();
+  SurfacePoint locate(const Eigen::Vector3d& p) const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Map from the vertices of one mesh onto another (one point per vertex).

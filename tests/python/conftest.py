@@ -1,0 +1,51 @@
+"""Shared paths and helpers of the Python tests. ctest sets LE_BIN_DIR (the
+apps) and PYTHONPATH (the module in the build tree); run by hand:
+PYTHONPATH=build/python LE_BIN_DIR=build/bin python -m pytest tests/python
+"""
+import json
+import os
+import subprocess
+import tempfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+BIN = Path(os.environ.get("LE_BIN_DIR", ROOT / "build" / "bin"))
+SHARED = Path(os.environ.get("LE_SHARED_DATA", ROOT.parent / "shared" / "data"))
+FISH = ROOT / "examples" / "fish"
+SPHERE = SHARED / "synthetic" / "sphere_f1280_canonical_s0"
+BROKEN = SHARED / "synthetic" / "broken"
+
+
+def shared(path: Path) -> Path:
+    if not path.exists():
+        pytest.skip(f"shared data not found: {path}")
+    return path
+
+
+def run_app(name, *args, expect=0):
+    """Runs one of the apps; returns the completed process."""
+    exe = BIN / name
+    if not exe.exists():
+        pytest.skip(f"{exe} not built")
+    proc = subprocess.run([str(exe), *map(str, args)], capture_output=True, text=True)
+    assert proc.returncode == expect, proc.stderr
+    return proc
+
+
+def app_report(name, out_dir, *args):
+    run_app(name, *args, "--quiet", "--out", out_dir)
+    return json.loads((Path(out_dir) / "report.json").read_text())
+
+
+def cli_error(name, *args, expect=2):
+    """The message after "error: " that the app prints for bad input (it
+    must write nothing)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "out"
+        proc = run_app(name, *args, "--quiet", "--out", out, expect=expect)
+        assert not out.exists()
+    lines = [l for l in proc.stderr.splitlines() if l.startswith("error: ")]
+    assert len(lines) == 1, proc.stderr
+    return lines[0][len("error: "):]

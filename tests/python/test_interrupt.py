@@ -1,0 +1,83 @@
+"""Stopping branch-and-bound from Python: a progress callback that raises,
+and Ctrl-C (SIGINT), return the best embedding so far with its bounds, or
+say clearly that there is none yet."""
+import os
+import signal
+import threading
+
+import numpy as np
+import pytest
+
+import layout_embedding as le
+
+from conftest import FISH
+
+# The fish's search runs for many seconds before its gap closes; the
+# greedy start takes a few seconds of that.
+FISH_ARGS = (FISH / "fish_layout.obj", FISH / "fish.obj")
+
+
+def check_stopped_result(e, what):
+    assert e.interrupted is not None and what in e.interrupted
+    if e.complete:
+        # A whole embedding: every layout edge has a path, and its bounds bracket it.
+        assert all(len(p.vertex_ids) >= 2 for p in e.paths)
+        lengths = [np.linalg.norm(np.diff(p.points, axis=0), axis=1).sum() for p in e.paths]
+        assert sum(lengths) == pytest.approx(e.cost, rel=1e-9)
+        assert e.lower_bound <= e.cost
+        assert e.reason == ""
+    else:
+        assert e.reason == "stopped before a complete embedding was found"
+
+
+def test_a_raising_progress_callback_stops_the_search():
+    calls = []
+
+    def progress(state):
+        calls.append(state)
+        raise RuntimeError("enough")
+
+    e = le.embed(*FISH_ARGS, progress=progress, progress_interval=0.0, threads=1)
+    assert len(calls) == 1  # asked once, never again after it raised
+    assert set(calls[0]) == {"elapsed_s", "upper_bound", "lower_bound", "gap", "nodes", "queue_size"}
+    assert calls[0]["lower_bound"] <= calls[0]["upper_bound"]
+    check_stopped_result(e, "RuntimeError")
+    assert not e.proven
+
+
+def test_progress_reports_the_bounds():
+    states = []
+    le.embed(*FISH_ARGS, progress=states.append, progress_interval=0.0, threads=1, time_limit=8)
+    assert len(states) >= 2
+    ub = [s["upper_bound"] for s in states]
+    lb = [s["lower_bound"] for s in states]
+    assert ub == sorted(ub, reverse=True)  # the incumbent only improves
+    assert all(l <= u for l, u in zip(lb, ub))
+    nodes = [s["nodes"] for s in states]
+    assert nodes == sorted(nodes)
+
+
+def test_ctrl_c_stops_the_search_and_returns():
+    searching = threading.Event()
+    inside = [True]
+
+    def on_sigint(signum, frame):
+        # Only while embed runs: a signal that came late must not end pytest.
+        if inside[0]:
+            raise KeyboardInterrupt
+
+    def progress(state):
+        searching.set()
+
+    previous = signal.signal(signal.SIGINT, on_sigint)
+    sender = threading.Thread(target=lambda: searching.wait(60) and os.kill(os.getpid(), signal.SIGINT))
+    sender.start()
+    try:
+        e = le.embed(*FISH_ARGS, threads=1, time_limit=60,
+                     progress=progress, progress_interval=0.0)
+    finally:
+        inside[0] = False
+        searching.set()
+        sender.join()
+        signal.signal(signal.SIGINT, previous)
+    check_stopped_result(e, "KeyboardInterrupt")

@@ -1,0 +1,56 @@
+"""quadmesh from Python gives the quad mesh and the figures of quadmesh's
+report.json; the arrays are checked against the figures independently."""
+import numpy as np
+import pytest
+import trimesh
+
+import layout_embedding as le
+
+from conftest import FISH, app_report
+
+
+@pytest.fixture(scope="module")
+def fish_quads():
+    v, f = le.read_mesh(FISH / "fish.obj")
+    target = trimesh.Trimesh(v, f, process=False)
+    return le.quadmesh(FISH / "fish_layout.obj", target, algo="schreiner")
+
+
+def test_matches_the_report_of_the_command_line(tmp_path, fish_quads):
+    report = app_report("quadmesh", tmp_path / "cli", "--layout", FISH / "fish_layout.obj", FISH / "fish.obj",
+                        "--algo", "schreiner")
+    q = fish_quads.quality
+    for key in ("quad_count", "patch_count", "flipped_quads", "degenerate_quads", "boundary_vertices", "vertices"):
+        assert q[key] == report[key], key
+    for key in ("min_scaled_jacobian", "mean_scaled_jacobian", "max_angle_deviation_deg", "hausdorff_relative"):
+        assert q[key] == pytest.approx(report[key], rel=1e-9), key
+    assert q["irregular_vertices"] == report["irregular_vertices"]
+    assert list(q) == list(report)[1:list(report).index("vertices") + 1]  # same keys, same order
+    assert fish_quads.embedding["cost"] == pytest.approx(report["embedding"]["cost"], rel=1e-12)
+    assert fish_quads.edge_length == pytest.approx(report["quad_layout"]["edge_length"], rel=1e-12)
+
+
+def test_arrays_agree_with_the_figures(fish_quads):
+    m = fish_quads
+    assert m.vertices.shape == (m.quality["vertices"], 3) and m.vertices.dtype == np.float64
+    assert m.quads.shape == (m.quality["quad_count"], 4) and m.quads.max() < len(m.vertices)
+    assert len(np.unique(m.patch)) == m.quality["patch_count"]
+    layout_faces = len(le.read_mesh(FISH / "fish_layout.obj")[1])
+    assert set(np.unique(m.layout_face)) == set(range(layout_faces))
+    # Closed surface: every quad edge is shared by exactly two quads, in opposite directions.
+    edges = np.stack([m.quads, np.roll(m.quads, -1, axis=1)], axis=2).reshape(-1, 2)
+    directed = {tuple(e) for e in edges}
+    assert len(directed) == len(edges)
+    assert all((b, a) in directed for a, b in directed)
+    # Valences: the count of vertices with each irregular valence, recounted here.
+    valence = np.bincount(edges[:, 0], minlength=len(m.vertices))
+    counted = {str(k): int(n) for k, n in zip(*np.unique(valence[valence != 4], return_counts=True))}
+    assert counted == m.quality["irregular_vertices"]
+
+
+def test_faces_sets_the_resolution():
+    coarse = le.quadmesh(FISH / "fish_layout.obj", FISH / "fish.obj", algo="schreiner", faces=300, smooth=False)
+    fine = le.quadmesh(FISH / "fish_layout.obj", FISH / "fish.obj", algo="schreiner", faces=1200, smooth=False)
+    assert coarse.smoothing is None
+    assert len(coarse.quads) < len(fine.quads)
+    assert 0.5 * 300 < len(coarse.quads) < 2 * 300
