@@ -109,6 +109,7 @@ struct Settings {
   bool fit_layout = false;
   nb::object progress = nb::none();  ///< None or a callable taking a dict
   double progress_interval_s = 0.5;
+  bool greedy_init = true;  ///< embed's --no-greedy-init when false
 
   embed::ProblemOptions problem_options() const {
     embed::ProblemOptions o;
@@ -133,6 +134,7 @@ public:
     bnb.gap = s.gap;
     bnb.threads = s.threads;
     if (s.time_limit_s) bnb.time_limit_s = *s.time_limit_s;
+    bnb.greedy_init = s.greedy_init;
     // Python's signal handlers run only on the main thread with the GIL,
     // that is in this callback: it comes every 50 ms at most, and passes
     // every progress_interval_s on to the Python callback.
@@ -536,7 +538,8 @@ NB_MODULE(_core, m) {
       .def_rw("orientation", &Settings::orientation)
       .def_rw("fit_layout", &Settings::fit_layout)
       .def_rw("progress", &Settings::progress, nb::for_setter(nb::arg("value").none()))
-      .def_rw("progress_interval_s", &Settings::progress_interval_s);
+      .def_rw("progress_interval_s", &Settings::progress_interval_s)
+      .def_rw("greedy_init", &Settings::greedy_init);
   nb::class_<Map>(m, "Map")
       .def("a_to_b", &Map::a_to_b)
       .def("b_to_a", &Map::b_to_a)

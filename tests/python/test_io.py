@@ -22,7 +22,7 @@ def test_write_obj_round_trips_exactly(tmp_path):
 
 
 def test_write_obj_writes_quads(tmp_path):
-    q = le.quadmesh(FISH / "fish_layout.obj", FISH / "fish.obj", algo="schreiner", faces=200, smooth=False)
+    q = le.quadmesh(FISH / "fish_layout.obj", FISH / "fish.obj", algo="schreiner", faces=200, smooth=False, relax=False)
     le.write_obj(tmp_path / "quads.obj", q)
     v, f = le.read_mesh(tmp_path / "quads.obj")
     assert np.array_equal(f, q.quads) and np.array_equal(v, q.vertices)

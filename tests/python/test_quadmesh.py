@@ -48,9 +48,11 @@ def test_arrays_agree_with_the_figures(fish_quads):
     assert counted == m.quality["irregular_vertices"]
 
 
-def test_faces_sets_the_resolution():
-    coarse = le.quadmesh(FISH / "fish_layout.obj", FISH / "fish.obj", algo="schreiner", faces=300, smooth=False)
-    fine = le.quadmesh(FISH / "fish_layout.obj", FISH / "fish.obj", algo="schreiner", faces=1200, smooth=False)
+def test_faces_sets_the_resolution(fish_quads):
+    # Without smoothing and relaxation, which move vertices but make no quads;
+    # the finer mesh is the fixture's (the target's mean edge length).
+    coarse = le.quadmesh(FISH / "fish_layout.obj", FISH / "fish.obj", algo="schreiner", faces=300, smooth=False,
+                         relax=False)
     assert coarse.smoothing is None
-    assert len(coarse.quads) < len(fine.quads)
+    assert len(coarse.quads) < len(fish_quads.quads)
     assert 0.5 * 300 < len(coarse.quads) < 2 * 300

@@ -75,7 +75,7 @@ def _mesh(mesh, name: str) -> "_core.Mesh":
 
 
 def _settings(landmarks, algo, time_limit, gap, threads, progress, orientation, fit_layout,
-              progress_interval=0.5):
+              progress_interval=0.5, greedy_init=True):
     if algo not in _ALGORITHMS:
         raise ValueError(f"algo must be one of {', '.join(_ALGORITHMS)}, got {algo!r}")
     if orientation not in _ORIENTATIONS:
@@ -105,6 +105,7 @@ def _settings(landmarks, algo, time_limit, gap, threads, progress, orientation, 
     s.threads = int(threads)
     s.progress = progress
     s.progress_interval_s = float(progress_interval)
+    s.greedy_init = bool(greedy_init)
     s.orientation = orientation
     s.fit_layout = bool(fit_layout)
     return s
@@ -176,7 +177,7 @@ def _embedding(d: dict) -> Embedding:
 def embed(layout, target, landmarks=None, algo: str = "bnb", time_limit: Optional[float] = None,
           gap: float = 0.01, threads: int = 0, progress: Optional[Callable[[dict], Any]] = None,
           orientation: str = "auto", fit_layout: bool = False, smooth: bool = False,
-          progress_interval: float = 0.5) -> Embedding:
+          progress_interval: float = 0.5, greedy_init: bool = True) -> Embedding:
     """Embeds `layout` into `target` as non-crossing shortest paths, as the
     `embed` command does.
 
@@ -184,10 +185,12 @@ def embed(layout, target, landmarks=None, algo: str = "bnb", time_limit: Optiona
     file, or one target vertex id per layout vertex. progress: called about
     `progress_interval` seconds during branch-and-bound with a dict (elapsed_s, upper_bound,
     lower_bound, gap, nodes, queue_size); if it raises, or on Ctrl-C, the
-    search stops and the best embedding so far is returned.
+    search stops and the best embedding so far is returned. greedy_init:
+    False starts branch-and-bound without the greedy incumbent (embed's
+    --no-greedy-init).
     """
     s = _settings(landmarks, algo, time_limit, gap, threads, progress, orientation, fit_layout,
-                  progress_interval)
+                  progress_interval, greedy_init)
     return _embedding(_core.embed(_mesh(layout, "<layout array>"), _mesh(target, "<target array>"), s,
                                   bool(smooth)))
 
