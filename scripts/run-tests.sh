@@ -15,9 +15,9 @@ fi
 python3 -m venv --clear build/python-venv
 build/python-venv/bin/pip install -q --disable-pip-version-check -r tests/python/requirements.txt
 scripts/build.sh build -DPython_EXECUTABLE="$PWD/build/python-venv/bin/python"
-# `pip install .` once, into the same environment, reusing build/ (only the
-# module is relinked; docs/PYTHON.md has the measurement), then imported
-# from outside the tree.
+# `pip install .` once, into the same environment, reusing build/ (nothing
+# is rebuilt, 3 s; docs/DESIGN.md has the measurements), then imported from
+# outside the tree.
 build/python-venv/bin/pip install -q --disable-pip-version-check --no-build-isolation --no-deps \
   -C build-dir=build .
 (cd / && "$OLDPWD/build/python-venv/bin/python" -c \

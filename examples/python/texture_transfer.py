@@ -33,9 +33,11 @@ def spherical_uv(points):
 
 
 def write_textured_obj(path, vertices, faces, uv):
+    # 17 significant digits give back the same doubles (numpy 2's repr of
+    # its scalars, "np.float64(...)", is no OBJ number).
     with open(path, "w") as f:
-        f.writelines(f"v {x!r} {y!r} {z!r}\n" for x, y, z in vertices)
-        f.writelines(f"vt {s!r} {t!r}\n" for s, t in uv)
+        f.writelines(f"v {x:.17g} {y:.17g} {z:.17g}\n" for x, y, z in vertices)
+        f.writelines(f"vt {s:.17g} {t:.17g}\n" for s, t in uv)
         f.writelines("f " + " ".join(f"{i + 1}/{i + 1}" for i in face) + "\n" for face in faces)
 
 

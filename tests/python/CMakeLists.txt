@@ -6,6 +6,6 @@ if(TARGET layout_embedding_core)
     get_filename_component(name ${test} NAME_WE)
     add_test(NAME python.${name} COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test})
     set_tests_properties(python.${name} PROPERTIES ENVIRONMENT
-      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;LE_BIN_DIR=${PROJECT_BINARY_DIR}/bin;LE_SHARED_DATA=${LE_SHARED_DATA}")
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;LE_PYTHON_DIR=${PROJECT_BINARY_DIR}/python;LE_BIN_DIR=${PROJECT_BINARY_DIR}/bin;LE_SHARED_DATA=${LE_SHARED_DATA}")
   endforeach()
 endif()

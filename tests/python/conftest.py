@@ -18,6 +18,18 @@ SPHERE = SHARED / "synthetic" / "sphere_f1280_canonical_s0"
 BROKEN = SHARED / "synthetic" / "broken"
 
 
+def pytest_configure(config):
+    # An editable install's import hook comes before PYTHONPATH, so without
+    # this check ctest would test whatever _core that install last copied.
+    build_tree = os.environ.get("LE_PYTHON_DIR")
+    if build_tree:
+        import layout_embedding._core as core
+        if Path(build_tree).resolve() not in Path(core.__file__).resolve().parents:
+            raise pytest.UsageError(f"imported {core.__file__}, not the build tree's module in {build_tree}: "
+                                    "an editable install comes first (pip uninstall layout-embedding, "
+                                    "or install without -e)")
+
+
 def shared(path: Path) -> Path:
     if not path.exists():
         pytest.skip(f"shared data not found: {path}")

@@ -1,9 +1,8 @@
-"""Quad-remesh the bundled fish from trimesh arrays and write quads.obj.
+"""Quad-remesh the bundled hand (examples/hand) from trimesh arrays along its
+78-quad layout of palm, wrist and fingers, and write quads.obj: what
+scripts/run-example.sh does with the quadmesh command.
 
-    python examples/python/quadmesh_fish.py [OUT_DIR]
-
-(The hand example of the issue uses examples/hand once it is on main; the
-fish is the model bundled today.)
+    python examples/python/quadmesh_hand.py [OUT_DIR]
 """
 import sys
 from pathlib import Path
@@ -13,17 +12,17 @@ import trimesh
 
 import layout_embedding as le
 
-here = Path(__file__).resolve().parent
-fish = here.parent / "fish"
-out = Path(sys.argv[1] if len(sys.argv) > 1 else "out/python-fish")
+hand = Path(__file__).resolve().parents[1] / "hand"
+out = Path(sys.argv[1] if len(sys.argv) > 1 else "out/python-hand")
 out.mkdir(parents=True, exist_ok=True)
 
 # process=False and maintain_order=True keep trimesh from merging,
-# splitting (at texture seams) or reordering vertices: the surface must stay
-# one closed mesh, and vertex ids must match the file's.
-target = trimesh.load(fish / "fish.obj", process=False, maintain_order=True)
-layout = le.read_mesh(fish / "fish_layout.obj")
+# splitting or reordering vertices: the surface must stay one closed mesh,
+# and vertex ids must match the file's.
+target = trimesh.load(hand / "hand.obj", process=False, maintain_order=True)
+layout = le.read_mesh(hand / "hand_layout.obj")
 
+# The same 20 s limit on branch-and-bound as run-example.sh.
 q = le.quadmesh(layout, target, time_limit=20, progress=lambda s: print(
     f"  UB {s['upper_bound']:.4f}  LB {s['lower_bound']:.4f}  gap {100 * s['gap']:.2f}%", file=sys.stderr))
 print(f"{len(q.quads)} quads in {q.quality['patch_count']} patches, min scaled Jacobian "
