@@ -22,7 +22,8 @@ def test_write_obj_round_trips_exactly(tmp_path):
 
 
 def test_write_obj_writes_quads(tmp_path):
-    q = le.quadmesh(FISH / "fish_layout.obj", FISH / "fish.obj", algo="schreiner", faces=200, smooth=False, relax=False)
+    hand = FISH.parent / "hand"
+    q = le.quadmesh(hand / "hand_layout.obj", hand / "hand.obj", threads=1, faces=400, smooth=False, relax=False)
     le.write_obj(tmp_path / "quads.obj", q)
     v, f = le.read_mesh(tmp_path / "quads.obj")
     assert np.array_equal(f, q.quads) and np.array_equal(v, q.vertices)

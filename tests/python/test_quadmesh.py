@@ -6,36 +6,40 @@ import trimesh
 
 import layout_embedding as le
 
-from conftest import FISH, app_report
+from conftest import ROOT, app_report
+
+# The bundled hand (closed, genus 0) and its 78-quad layout; one thread
+# makes branch-and-bound's result the same in every run, here and in quadmesh.
+HAND = ROOT / "examples" / "hand"
+LAYOUT, TARGET = HAND / "hand_layout.obj", HAND / "hand.obj"
 
 
 @pytest.fixture(scope="module")
-def fish_quads():
-    v, f = le.read_mesh(FISH / "fish.obj")
+def hand_quads():
+    v, f = le.read_mesh(TARGET)
     target = trimesh.Trimesh(v, f, process=False)
-    return le.quadmesh(FISH / "fish_layout.obj", target, algo="schreiner")
+    return le.quadmesh(LAYOUT, target, threads=1)
 
 
-def test_matches_the_report_of_the_command_line(tmp_path, fish_quads):
-    report = app_report("quadmesh", tmp_path / "cli", "--layout", FISH / "fish_layout.obj", FISH / "fish.obj",
-                        "--algo", "schreiner")
-    q = fish_quads.quality
+def test_matches_the_report_of_the_command_line(tmp_path, hand_quads):
+    report = app_report("quadmesh", tmp_path / "cli", "--layout", LAYOUT, TARGET, "--threads", "1")
+    q = hand_quads.quality
     for key in ("quad_count", "patch_count", "flipped_quads", "degenerate_quads", "boundary_vertices", "vertices"):
         assert q[key] == report[key], key
     for key in ("min_scaled_jacobian", "mean_scaled_jacobian", "max_angle_deviation_deg", "hausdorff_relative"):
         assert q[key] == pytest.approx(report[key], rel=1e-9), key
     assert q["irregular_vertices"] == report["irregular_vertices"]
     assert list(q) == list(report)[1:list(report).index("vertices") + 1]  # same keys, same order
-    assert fish_quads.embedding["cost"] == pytest.approx(report["embedding"]["cost"], rel=1e-12)
-    assert fish_quads.edge_length == pytest.approx(report["quad_layout"]["edge_length"], rel=1e-12)
+    assert hand_quads.embedding["cost"] == pytest.approx(report["embedding"]["cost"], rel=1e-12)
+    assert hand_quads.edge_length == pytest.approx(report["quad_layout"]["edge_length"], rel=1e-12)
 
 
-def test_arrays_agree_with_the_figures(fish_quads):
-    m = fish_quads
+def test_arrays_agree_with_the_figures(hand_quads):
+    m = hand_quads
     assert m.vertices.shape == (m.quality["vertices"], 3) and m.vertices.dtype == np.float64
     assert m.quads.shape == (m.quality["quad_count"], 4) and m.quads.max() < len(m.vertices)
     assert len(np.unique(m.patch)) == m.quality["patch_count"]
-    layout_faces = len(le.read_mesh(FISH / "fish_layout.obj")[1])
+    layout_faces = len(le.read_mesh(LAYOUT)[1])
     assert set(np.unique(m.layout_face)) == set(range(layout_faces))
     # Closed surface: every quad edge is shared by exactly two quads, in opposite directions.
     edges = np.stack([m.quads, np.roll(m.quads, -1, axis=1)], axis=2).reshape(-1, 2)
@@ -48,11 +52,10 @@ def test_arrays_agree_with_the_figures(fish_quads):
     assert counted == m.quality["irregular_vertices"]
 
 
-def test_faces_sets_the_resolution(fish_quads):
+def test_faces_sets_the_resolution(hand_quads):
     # Without smoothing and relaxation, which move vertices but make no quads;
     # the finer mesh is the fixture's (the target's mean edge length).
-    coarse = le.quadmesh(FISH / "fish_layout.obj", FISH / "fish.obj", algo="schreiner", faces=300, smooth=False,
-                         relax=False)
+    coarse = le.quadmesh(LAYOUT, TARGET, threads=1, faces=800, smooth=False, relax=False)
     assert coarse.smoothing is None
-    assert len(coarse.quads) < len(fish_quads.quads)
-    assert 0.5 * 300 < len(coarse.quads) < 2 * 300
+    assert len(coarse.quads) < len(hand_quads.quads)
+    assert 0.5 * 800 < len(coarse.quads) < 2 * 800
