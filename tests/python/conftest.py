@@ -31,8 +31,10 @@ def pytest_configure(config):
 
 
 def shared(path: Path) -> Path:
+    # A failure, not a skip, as in the C++ tests: a missing file must not
+    # turn a test into one that passes without asserting anything.
     if not path.exists():
-        pytest.skip(f"shared data not found: {path}")
+        pytest.fail(f"shared test data {path} not found (the tests need ../shared/data)")
     return path
 
 
@@ -40,7 +42,7 @@ def run_app(name, *args, expect=0):
     """Runs one of the apps; returns the completed process."""
     exe = BIN / name
     if not exe.exists():
-        pytest.skip(f"{exe} not built")
+        pytest.fail(f"{exe} not built (LE_BIN_DIR names the apps' folder)")
     proc = subprocess.run([str(exe), *map(str, args)], capture_output=True, text=True)
     assert proc.returncode == expect, proc.stderr
     return proc

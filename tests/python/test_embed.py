@@ -1,12 +1,15 @@
 """embed from Python: the command line's results, several mesh forms, and
 properties of the returned arrays checked independently."""
+import inspect
+import re
+
 import numpy as np
 import pytest
 import trimesh
 
 import layout_embedding as le
 
-from conftest import FISH, SPHERE, app_report, shared
+from conftest import FISH, SPHERE, app_report, run_app, shared
 
 
 def path_lengths(e):
@@ -16,6 +19,14 @@ def path_lengths(e):
 def test_version_matches_the_cmake_project():
     text = (FISH.parents[1] / "CMakeLists.txt").read_text()
     assert f"project(layout_embedding VERSION {le.__version__} " in text
+
+
+def test_default_time_limit_is_the_command_lines():
+    help_text = run_app("embed", "--help").stdout
+    default = re.search(r"--time-limit \S*=(\S+)", help_text).group(1)
+    assert float(default) == le.DEFAULT_TIME_LIMIT_S
+    for call in (le.embed, le.quadmesh, le.crossparam):
+        assert inspect.signature(call).parameters["time_limit"].default == le.DEFAULT_TIME_LIMIT_S
 
 
 def test_same_cost_and_bounds_as_the_command_line(tmp_path):

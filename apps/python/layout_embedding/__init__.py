@@ -19,7 +19,7 @@ from ._core import InputError, __version__
 
 __all__ = [
     "InputError", "Embedding", "QuadMesh", "Map", "embed", "quadmesh", "crossparam",
-    "make_layout", "read_mesh", "write_obj", "__version__",
+    "make_layout", "read_mesh", "write_obj", "DEFAULT_TIME_LIMIT_S", "__version__",
 ]
 
 _ALGORITHMS = ("bnb", "greedy", "praun", "kraevoy", "schreiner")
@@ -72,6 +72,12 @@ def _mesh(mesh, name: str) -> "_core.Mesh":
     v = np.ascontiguousarray(v, dtype=np.float64)
     offsets, corners = _faces_csr(faces, len(v), name)
     return _core.Mesh(v, offsets, corners, name)
+
+
+# The apps' --time-limit default (kDefaultTimeLimitS in apps/io/embedding_cli.hpp):
+# on some inputs the gap never closes (the fish stalls near 5%), so an
+# unlimited search would not end; None removes the limit.
+DEFAULT_TIME_LIMIT_S = 30.0
 
 
 def _settings(landmarks, algo, time_limit, gap, threads, progress, orientation, fit_layout,
@@ -174,7 +180,7 @@ def _embedding(d: dict) -> Embedding:
     return Embedding(paths=paths, details=details, **kwargs)
 
 
-def embed(layout, target, landmarks=None, algo: str = "bnb", time_limit: Optional[float] = None,
+def embed(layout, target, landmarks=None, algo: str = "bnb", time_limit: Optional[float] = DEFAULT_TIME_LIMIT_S,
           gap: float = 0.01, threads: int = 0, progress: Optional[Callable[[dict], Any]] = None,
           orientation: str = "auto", fit_layout: bool = False, smooth: bool = False,
           progress_interval: float = 0.5, greedy_init: bool = True) -> Embedding:
@@ -195,7 +201,7 @@ def embed(layout, target, landmarks=None, algo: str = "bnb", time_limit: Optiona
                                   bool(smooth)))
 
 
-def quadmesh(layout, target, landmarks=None, algo: str = "bnb", time_limit: Optional[float] = None,
+def quadmesh(layout, target, landmarks=None, algo: str = "bnb", time_limit: Optional[float] = DEFAULT_TIME_LIMIT_S,
              gap: float = 0.01, threads: int = 0, progress=None, orientation: str = "auto",
              fit_layout: bool = False, edge_length: Optional[float] = None, faces: Optional[int] = None,
              smooth: bool = True, relax: bool = True) -> QuadMesh:
@@ -277,7 +283,7 @@ class Map:
 
 
 def crossparam(layout, a, b, landmarks_a=None, landmarks_b=None, layout_b=None, algo: str = "bnb",
-               time_limit: Optional[float] = None, threads: int = 0, smooth: bool = True,
+               time_limit: Optional[float] = DEFAULT_TIME_LIMIT_S, threads: int = 0, smooth: bool = True,
                progress=None) -> Map:
     """Maps models `a` and `b` onto each other through one layout embedded
     into both, as the `crossparam` command does. layout_b: the same layout
