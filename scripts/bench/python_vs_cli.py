@@ -1,42 +1,44 @@
-"""The embedding time of one case from Python and from `embed`, five runs
-each, alternating: docs/BENCHMARKS.md "Python module".
+"""Branch-and-bound's speed from Python and from `embed` on one case, five
+runs each, alternating: docs/BENCHMARKS.md "Python module".
 
     PYTHONPATH=build/python build/python-venv/bin/python scripts/bench/python_vs_cli.py \
-        build/bin/embed LAYOUT TARGET [LANDMARKS]
+        build/bin/embed LAYOUT TARGET [LANDMARKS] [--time-limit S]
 
-Both run branch-and-bound on one thread without a time limit, so they do the
-same work; the figure compared is the search time each reports (embed_s of
-report.json, Embedding.seconds), and the whole Python call as well.
+Both search on one thread for the same time limit (default 5 s) on a case
+whose gap does not close in that time (the bundled fish), so both run the
+whole limit and the figure compared is the states expanded per second of
+search (nodes over embed_s of report.json, over Embedding.seconds): the
+module's signal and progress checks would show as fewer nodes.
 """
+import argparse
 import json
 import statistics
 import subprocess
-import sys
 import tempfile
-import time
 from pathlib import Path
 
 import layout_embedding as le
 
-embed_exe, layout, target = sys.argv[1:4]
-landmarks = sys.argv[4] if len(sys.argv) > 4 else None
-extra = ["--landmarks", landmarks] if landmarks else []
-cli, py, py_call, costs = [], [], [], set()
+parser = argparse.ArgumentParser()
+parser.add_argument("embed_exe")
+parser.add_argument("layout")
+parser.add_argument("target")
+parser.add_argument("landmarks", nargs="?")
+parser.add_argument("--time-limit", type=float, default=5.0)
+args = parser.parse_args()
+extra = ["--landmarks", args.landmarks] if args.landmarks else []
+cli, py = [], []
 for run in range(5):
     with tempfile.TemporaryDirectory() as tmp:
-        subprocess.run([embed_exe, layout, target, *extra, "--threads", "1", "--quiet", "--out", tmp + "/o"],
-                       check=True)
+        subprocess.run([args.embed_exe, args.layout, args.target, *extra, "--threads", "1", "--time-limit",
+                        str(args.time_limit), "--quiet", "--out", tmp + "/o"], check=True, stderr=subprocess.DEVNULL)
         report = json.loads(Path(tmp, "o", "report.json").read_text())
-    cli.append(report["timings"]["embed_s"])
-    costs.add(round(report["cost"], 12))
-    t = time.perf_counter()
-    e = le.embed(layout, target, landmarks=landmarks, threads=1)
-    py_call.append(time.perf_counter() - t)
-    py.append(e.seconds)
-    costs.add(round(e.cost, 12))
+    assert not report["proven"], "the gap closed: pick a longer case or a shorter limit"
+    cli.append(report["nodes"] / report["timings"]["embed_s"])
+    e = le.embed(args.layout, args.target, landmarks=args.landmarks, threads=1, time_limit=args.time_limit)
+    assert not e.proven, "the gap closed: pick a longer case or a shorter limit"
+    py.append(e.details["nodes"] / e.seconds)
 med = statistics.median
-print(f"cost {sorted(costs)} (one value: both found the same embedding)")
-print(f"embed (CLI) search  s: median {med(cli):.3f}  runs {' '.join(f'{x:.3f}' for x in cli)}")
-print(f"Python search       s: median {med(py):.3f}  runs {' '.join(f'{x:.3f}' for x in py)}")
-print(f"Python whole call   s: median {med(py_call):.3f}  runs {' '.join(f'{x:.3f}' for x in py_call)}")
-print(f"Python / CLI search: {med(py) / med(cli):.3f}")
+print(f"embed (CLI) nodes/s: median {med(cli):.1f}  runs {' '.join(f'{x:.1f}' for x in cli)}")
+print(f"Python      nodes/s: median {med(py):.1f}  runs {' '.join(f'{x:.1f}' for x in py)}")
+print(f"Python / CLI: {med(py) / med(cli):.3f}")
