@@ -136,7 +136,8 @@ public:
     if (s.time_limit_s) bnb.time_limit_s = *s.time_limit_s;
     bnb.greedy_init = s.greedy_init;
     // Python's signal handlers run only on the main thread with the GIL,
-    // that is in this callback: it comes every 50 ms at most, and passes
+    // that is in this callback: branch-and-bound calls it after the batch
+    // that ends 50 ms or more after the last call, and it passes one call
     // every progress_interval_s on to the Python callback.
     bnb.progress_interval_s = std::min(s.progress_interval_s, kSignalPoll_s);
     bnb.progress = [this](const embed::BranchAndBoundProgress& p) { on_progress(p); };
