@@ -291,7 +291,9 @@ TEST_CASE("embed: --out refuses another tool's folder, --force and its own folde
   // A bnb run leaves bounds.png; a greedy run into the same folder replaces
   // it whole, so no stale plot stays beside the new report.
   const std::string fish = kExample + "fish_layout.obj " + kExample + "fish.obj";
-  REQUIRE(run(fish + " --time-limit 1 --threads 1 --out " + out, dir).exit_code == 0);
+  // 5 s: under the sanitizers on a loaded machine 1 s can end before the
+  // greedy start has a complete order (exit 3).
+  REQUIRE(run(fish + " --time-limit 5 --threads 1 --out " + out, dir).exit_code == 0);
   REQUIRE(fs::exists(fs::path(out) / "bounds.png"));
   REQUIRE(run(inputs, dir).exit_code == 0);
   REQUIRE_FALSE(fs::exists(fs::path(out) / "bounds.png"));
