@@ -13,4 +13,4 @@ display=()
 if [ -z "${DISPLAY:-}" ] && command -v xvfb-run >/dev/null; then display=(xvfb-run -a); fi
 "${display[@]}" build/bin/quadmesh --layout examples/hand/hand_layout.obj examples/hand/hand.obj --time-limit 20 \
   --out "$out"
-echo "quad mesh in $(pwd)/$out: quads.obj, quads.vtp (ParaView), quads.glb (Blender, web viewers), quads.png, report.json"
+echo "quad mesh in $(pwd)/$out: quads.obj, quads.vtp (ParaView), quads.glb (Blender, web viewers), quads.png, quads_quality.png, report.json"
