@@ -19,6 +19,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <iostream>
 
 namespace {
@@ -153,7 +154,9 @@ int main(int argc, char** argv) {
     io::write_vtp(out->file("b_distortion.vtp").string(), io::distortion_surface(mb, m.distortion_b_to_a));
     io::write_vtp(out->file("paths_a.vtp").string(), io::path_polylines(a.network), "layout_edge");
     io::write_vtp(out->file("paths_b.vtp").string(), io::path_polylines(b.network), "layout_edge");
-    const bool rendered = preview && io::write_texture_preview(*out, ma, mb, m);
+    const bool rendered =
+        preview && io::write_texture_preview(*out, ma, mb, m, std::filesystem::path(a.target_path).filename().string(),
+                                             std::filesystem::path(b.target_path).filename().string());
 
     apps::Json report = apps::crossparam_report(m, a, b, algo, preview, rendered);
     report["interrupted"] = was_interrupted;

@@ -48,7 +48,7 @@ PolygonSurface distortion_surface(const embed::RefinableMesh& mesh, const map::D
 
 
 bool write_texture_preview(const AtomicOutputDir& out, const embed::RefinableMesh& a, const embed::RefinableMesh& b,
-                           const map::CrossParameterization& m) {
+                           const map::CrossParameterization& m, const std::string& name_a, const std::string& name_b) {
   const std::vector<Eigen::Vector2d> uv_a = map::planar_texcoords(a);
   const auto ta = textured_surface(a, uv_a);
   const auto tb = textured_surface(b, map::transfer_texcoords(m.b_to_a, a, uv_a));
@@ -62,6 +62,7 @@ bool write_texture_preview(const AtomicOutputDir& out, const embed::RefinableMes
   RenderOptions options;
   options.width = 1600;
   options.height = 800;
+  options.titles = {"A: " + name_a, "B: " + name_b};
   render_textured_png(out.file("preview.png").string(), {ta, tb}, checker, options);
   return true;
 }

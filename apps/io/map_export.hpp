@@ -6,6 +6,8 @@
 
 #include "map/surface_map.hpp"
 
+#include <string>
+
 namespace io {
 
 /// `mesh`'s surface with `connectivity`'s faces: connectivity's vertices
@@ -19,9 +21,10 @@ PolygonSurface distortion_surface(const embed::RefinableMesh& mesh, const map::D
 
 /// The texture-transfer preview in `out`: a_textured.glb (a checkerboard
 /// projected onto A), b_textured.glb (carried to B by the map) and, with an
-/// X display, preview.png with both side by side; without one a notice says
-/// so. Returns whether the PNG was rendered.
+/// X display, preview.png with both side by side, each upright and titled
+/// ("A: " + name_a, "B: " + name_b); without one a notice says so. Returns
+/// whether the PNG was rendered.
 bool write_texture_preview(const AtomicOutputDir& out, const embed::RefinableMesh& a, const embed::RefinableMesh& b,
-                           const map::CrossParameterization& m);
+                           const map::CrossParameterization& m, const std::string& name_a, const std::string& name_b);
 
 }  // namespace io

@@ -21,6 +21,8 @@
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
 #include <vtkTexture.h>
 #include <vtkUnsignedCharArray.h>
 
@@ -247,6 +249,10 @@ void render_textured_png(const std::string& path, const std::vector<TexturedSurf
   for (std::size_t i = 0; i < surfaces.size(); ++i) {
     check_textured_surface(prefix + "surface " + std::to_string(i) + ": ", surfaces[i]);
   }
+  if (!options.titles.empty() && options.titles.size() != surfaces.size()) {
+    throw std::invalid_argument(prefix + std::to_string(options.titles.size()) + " titles for " +
+                                std::to_string(surfaces.size()) + " surfaces (need one each, or none)");
+  }
   check_image(prefix, image);
 
   // See render_png: the display is opened here and handed to VTK (which
@@ -271,6 +277,16 @@ void render_textured_png(const std::string& path, const std::vector<TexturedSurf
     renderer->SetViewport(static_cast<double>(i) / n, 0.0, static_cast<double>(i + 1) / n, 1.0);
     renderer->SetBackground(options.background[0], options.background[1], options.background[2]);
     renderer->AddActor(make_textured_actor(surfaces[i], texture));
+    if (!options.titles.empty()) {
+      vtkNew<vtkTextActor> title;
+      title->SetInput(options.titles[i].c_str());
+      title->GetTextProperty()->SetFontSize(std::max(12, options.height / 30));
+      title->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
+      title->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+      title->GetPositionCoordinate()->SetValue(0.03, 0.94);
+      title->GetTextProperty()->SetVerticalJustificationToTop();
+      renderer->AddActor2D(title);
+    }
     // In the window before the camera is aimed, so that ResetCamera knows
     // the viewport's aspect ratio.
     window.get()->AddRenderer(renderer);

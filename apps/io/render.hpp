@@ -37,6 +37,9 @@ struct RenderOptions {
   /// Up in the image; unset: from the shape's principal axes (default_view).
   std::optional<Eigen::Vector3d> up;
   std::array<float, 3> background{1.0f, 1.0f, 1.0f};
+  /// Text at the top left of each viewport (render_textured_png: one per
+  /// surface, or none), dark on the background.
+  std::vector<std::string> titles;
 };
 
 /// A camera direction and the image's up vector (orthogonal to it), both unit.

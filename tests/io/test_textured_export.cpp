@@ -676,6 +676,35 @@ TEST_CASE("render_textured_png: two textured quads side by side, each in its own
     CHECK(near(pixel_of(render, x0 + 30, 80), blue, 10));
     CHECK(near(pixel_of(render, x0 + 70, 80), light, 10));
   }
+
+  // Titles: dark text at the top left of each half, where there was only background.
+  auto dark_top_left = [&](const RgbImage& image, int x0) {
+    int dark = 0;
+    for (int y = 0; y < 25; ++y)
+      for (int x = x0; x < x0 + 60; ++x) {
+        const Rgb p = pixel_of(image, x, y);
+        dark += p[0] < 100 && p[1] < 100 && p[2] < 100;
+      }
+    return dark;
+  };
+  options.height = 240;
+  options.width = 400;
+  io::render_textured_png(path, {textured_quad(1.0, {0.0, 0.0, 0.0}), textured_quad(6.0, {40.0, -25.0, 3.0})},
+                          checker, options);
+  const RgbImage untitled = decode_png_file(path);
+  options.titles = {"A: a.obj", "B: b.obj"};
+  io::render_textured_png(path, {textured_quad(1.0, {0.0, 0.0, 0.0}), textured_quad(6.0, {40.0, -25.0, 3.0})},
+                          checker, options);
+  const RgbImage titled = decode_png_file(path);
+  for (int x0 : {0, 200}) {
+    INFO("half at " << x0);
+    CHECK(dark_top_left(untitled, x0) == 0);
+    CHECK(dark_top_left(titled, x0) > 10);
+  }
+  options.titles = {"only one"};
+  CHECK_THROWS_AS(io::render_textured_png(path, {textured_quad(1.0, {0.0, 0.0, 0.0}), textured_quad(1.0, {3.0, 0.0, 0.0})},
+                                          checker, options),
+                  std::invalid_argument);
 }
 
 TEST_CASE("render_textured_png: unwritable path throws runtime_error naming the path",
