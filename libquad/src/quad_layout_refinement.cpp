@@ -195,8 +195,7 @@ RefinedLayout refine_to_quads(const embed::PathNetwork& input, const std::vector
       std::vector<int> quad;
       std::array<int, 4> corner_ids{};
       int next_corner = 0;
-      const auto start = std::find(hs.begin(), hs.end(), hs[corners[0]]);
-      std::rotate(hs.begin(), start, hs.end());
+      std::rotate(hs.begin(), hs.begin() + corners[0], hs.end());
       for (auto h : hs) {
         const int v = layout.from_vertex_handle(h).idx();
         if (detail::is_corner(layout, layout.from_vertex_handle(h))) corner_ids.at(next_corner++) = v;
