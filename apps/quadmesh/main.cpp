@@ -30,9 +30,9 @@ and seamlessly: the layout edges may move across the surface, no triangle
 inverts, distortion (mostly angles) is minimized. The integer grid of every
 rectangle is lifted to the surface, so the quad mesh's base complex is
 exactly the layout; last, points around poor quads are relaxed on the
-surface (--no-relax keeps the grid as lifted). A layout with faces other
-than quads is first split on the surface: every n-gon into n quads around a
-centre point.
+surface (--no-relax keeps the grid as lifted). In a layout with faces other
+than quads, those are first split on the surface, every n-gon into n quads
+around a centre point; its quads stay whole.
 Quads per layout edge come from --edge-length (default: the target's mean
 edge length) or --faces; opposite sides of every patch get equal counts.
 
