@@ -38,8 +38,11 @@ struct SeamlessSettings {
   /// Model length of one unit in the plane (a quad's edge).
   double unit_length = 1;
   /// Mostly conformal, half per plane area: on the synthetic and shared
-  /// layouts this gave the fewest inverted quads (docs/BENCHMARKS.md).
-  DistortionSettings solver{0.9, 0.5, 100, 1e-6, {}};
+  /// layouts this gave the fewest inverted quads (docs/BENCHMARKS.md). Stop
+  /// when an iteration gains less than 1e-4 of the energy: 1e-6 ran the
+  /// dumbbell's 14k quads to the 100-iteration cap (35 s against 9.5 s) for
+  /// the same inverted quads, give or take a few.
+  DistortionSettings solver{0.9, 0.5, 100, 1e-4, {}};
   /// Larger problems keep the start: a sparse Cholesky factorization of
   /// millions of variables (a target refined far below the quads) takes
   /// gigabytes and minutes.
