@@ -80,7 +80,7 @@ TEST_CASE("quadmesh: the bundled fish gives a closed quad mesh, its quads kept w
   REQUIRE(num_vertices - static_cast<long>(uses.size()) + static_cast<long>(faces.size()) == 2);
   // The valences against quads.obj itself; the quality figures against
   // bounds the fish meets today with margin (kraevoy, default edge length:
-  // 34 of 1168 quads inverted, mean scaled Jacobian 0.75, Hausdorff 0.026).
+  // 32 of 1168 quads inverted, mean scaled Jacobian 0.75, Hausdorff 0.026).
   std::map<int, int> valence;
   for (const auto& f : faces)
     for (int v : f) ++valence[v];
