@@ -306,6 +306,9 @@ RefinedLayout refine_to_quads(const embed::PathNetwork& input, const std::vector
     int id;
   };
   std::map<std::pair<int, int>, Piece> piece;  // (from node, to node) -> mesh path and piece
+  std::vector<int> index_in_chain(layout.n_edges());  // position of each input edge along its chain
+  for (const auto& chain : sides.halfedges)
+    for (size_t i = 0; i < chain.size(); ++i) index_in_chain[layout.edge_handle(chain[i]).idx()] = static_cast<int>(i);
   for (auto l_e : layout.edges()) {
     const auto h = layout.halfedge_handle(l_e, 0);
     const int a = layout.from_vertex_handle(h).idx(), b = layout.to_vertex_handle(h).idx();
@@ -316,15 +319,9 @@ RefinedLayout refine_to_quads(const embed::PathNetwork& input, const std::vector
       continue;
     }
     // Halves in the chain's direction: before and after its split edge.
-    const int split_at = static_cast<int>(std::find_if(sides.halfedges[chain].begin(), sides.halfedges[chain].end(),
-                                                       [&](auto g) { return layout.edge_handle(g) == l_e; }) -
-                                          sides.halfedges[chain].begin());
-    const int split_index = static_cast<int>(std::find_if(sides.halfedges[chain].begin(), sides.halfedges[chain].end(),
-                                                          [&](auto g) { return layout.edge_handle(g).idx() == split_edge[chain]; }) -
-                                             sides.halfedges[chain].begin());
     const bool along = sides.forward[h.idx()];  // halfedge 0 runs along the chain
     if (split_edge[chain] != l_e.idx()) {
-      const int half = split_at < split_index ? 0 : 1;
+      const int half = index_in_chain[l_e.idx()] < index_in_chain[split_edge[chain]] ? 0 : 1;
       piece[{a, b}] = {path, pieces.half(chain, half)};
       continue;
     }

@@ -227,11 +227,6 @@ void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::
   const PatchMesh patch_mesh = make_patch_mesh(network);
   result.dividing_edges_split = patch_mesh.dividing_edges_split;
   std::vector<RectanglePatch> rectangles(num_f);
-  auto rectangle_corner = [&](int f, int k) -> Eigen::Vector2d {
-    const double a = result.patch_counts[f][0], b = result.patch_counts[f][1];
-    const Eigen::Vector2d corner[4] = {{0, 0}, {a, 0}, {a, b}, {0, b}};
-    return corner[k % 4];
-  };
   // The point `offset` quads along side k of patch f.
   auto on_side = [&](int f, int k, int offset) -> Eigen::Vector2d {  // exact: integers
     const double a = result.patch_counts[f][0], b = result.patch_counts[f][1], o = offset;
@@ -357,7 +352,8 @@ void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::
   const QuadSurface surface = quad_surface(mesh, network.face_patch);
   std::vector<char> in_surface(surface.mesh.num_faces());
   for (int f = 0; f < surface.mesh.num_faces(); ++f) in_surface[f] = surface.face_patch[f] >= 0;
-  assign_surface_normals(qm, surface.mesh, in_surface);
+  const SurfaceProjection projection(surface.mesh, in_surface);
+  assign_surface_normals(qm, projection);
   if (options.relax) {
     std::vector<char> pinned(qm.points.size(), 0);
     for (int p : qm.node_points)
@@ -367,7 +363,7 @@ void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::
       for (int k = 0; k < 4; ++k) ++edge_uses[std::minmax(q[k], q[(k + 1) % 4])];
     for (const auto& [edge, uses] : edge_uses)
       if (uses == 1) pinned[edge.first] = pinned[edge.second] = 1;
-    result.relaxation = relax_quads(qm, surface.mesh, in_surface, pinned);
+    result.relaxation = relax_quads(qm, projection, pinned);
   }
 }
 

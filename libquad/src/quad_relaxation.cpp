@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <set>
 
 namespace quad {
@@ -19,11 +20,10 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<
 
 Eigen::Vector3d vector(const K::Point_3& p) { return {p.x(), p.y(), p.z()}; }
 
-/// The surface near a point: the closest point and the normal there,
-/// interpolated from the vertex normals of its face.
-class Surface {
-public:
-  Surface(const embed::RefinableMesh& mesh, const std::vector<char>& face_in_surface) : mesh_(mesh) {
+}  // namespace
+
+struct SurfaceProjection::Impl {
+  Impl(const embed::RefinableMesh& mesh, const std::vector<char>& face_in_surface) : mesh_(mesh) {
     for (int f = 0; f < mesh.num_faces(); ++f) {
       if (!face_in_surface[f]) continue;
       const auto v = mesh.face_vertices(f);
@@ -54,23 +54,25 @@ public:
     return {q, normal};
   }
 
-private:
   const embed::RefinableMesh& mesh_;
   std::vector<Triangle> triangles_;
   std::vector<int> faces_;
   Tree tree_;
 };
 
-}  // namespace
+SurfaceProjection::SurfaceProjection(const embed::RefinableMesh& mesh, const std::vector<char>& face_in_surface)
+    : impl_(std::make_unique<Impl>(mesh, face_in_surface)) {}
+SurfaceProjection::~SurfaceProjection() = default;
 
-void assign_surface_normals(QuadMesh& mesh, const embed::RefinableMesh& surface_mesh,
-                            const std::vector<char>& face_in_surface) {
-  const Surface surface(surface_mesh, face_in_surface);
+std::pair<Eigen::Vector3d, Eigen::Vector3d> SurfaceProjection::project(const Eigen::Vector3d& p) const {
+  return impl_->project(p);
+}
+
+void assign_surface_normals(QuadMesh& mesh, const SurfaceProjection& surface) {
   for (size_t v = 0; v < mesh.points.size(); ++v) mesh.point_normals[v] = surface.project(mesh.points[v]).second;
 }
 
-RelaxationResult relax_quads(QuadMesh& mesh, const embed::RefinableMesh& surface_mesh,
-                             const std::vector<char>& face_in_surface, const std::vector<char>& pinned,
+RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, const std::vector<char>& pinned,
                              const RelaxationOptions& options) {
   RelaxationResult result;
   const int num_points = static_cast<int>(mesh.points.size());
@@ -86,7 +88,6 @@ RelaxationResult relax_quads(QuadMesh& mesh, const embed::RefinableMesh& surface
   auto count_inverted = [&] { return static_cast<int>(std::count_if(quality.begin(), quality.end(), [](double j) { return j <= 0; })); };
   result.inverted_before = count_inverted();
   result.min_scaled_jacobian_before = quality.empty() ? 0 : *std::min_element(quality.begin(), quality.end());
-  const Surface surface(surface_mesh, face_in_surface);
 
   for (int round = 0; round < options.rounds; ++round) {
     std::vector<char> active(num_points, 0);

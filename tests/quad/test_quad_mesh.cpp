@@ -315,11 +315,10 @@ TEST_CASE("make_quad_mesh: a mixed layout keeps its quads whole and splits only 
     REQUIRE(count_inverted_against_target(r.mesh, e.embedding->mesh()) == 0);
     const auto quality = quad::measure_quality(r.mesh, 11, e.network.mesh, e.network.face_patch);
     REQUIRE(quality.degenerate_quads == 0);
-    // Irregular vertices: the cube's 8 corners (valence 3, one 4 where the
-    // diagonal ends... counted from the mesh) and the two triangle centres (3).
-    int irregular = 0;
-    for (const auto& [valence, count] : quality.irregular_valences) irregular += count;
-    REQUIRE(irregular <= 8 + 2);
+    // Irregular vertices: the 6 cube corners off the diagonal (valence 3)
+    // and the two triangle centres (3); the diagonal's ends have 4 layout
+    // edges, the T-junctions and split points are regular.
+    REQUIRE(quality.irregular_valences == std::vector<std::pair<int, int>>{{3, 8}});
   }
 }
 

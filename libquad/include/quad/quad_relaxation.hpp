@@ -9,6 +9,8 @@
 
 #include "embed/refinable_mesh.hpp"
 
+#include <memory>
+#include <utility>
 #include <vector>
 
 namespace quad {
@@ -23,16 +25,32 @@ struct RelaxationOptions {
   int rings = 2;
 };
 
-/// Sets every point's normal to the surface's normal at its closest point,
-/// interpolated from the vertex normals there (the mesh's points lie on
-/// the surface; a lifted point's own triangle, of a finely refined target,
-/// has a flat normal that can turn far from the smooth one).
-void assign_surface_normals(QuadMesh& mesh, const embed::RefinableMesh& surface, const std::vector<char>& face_in_surface);
+/// The surface made of `mesh`'s faces whose entry in `face_in_surface` is
+/// nonzero, for closest-point queries (an AABB tree, built once).
+class SurfaceProjection {
+public:
+  SurfaceProjection(const embed::RefinableMesh& mesh, const std::vector<char>& face_in_surface);
+  ~SurfaceProjection();
+  SurfaceProjection(const SurfaceProjection&) = delete;
+  SurfaceProjection& operator=(const SurfaceProjection&) = delete;
+  /// The closest surface point and the normal there, interpolated from the
+  /// vertex normals of its face.
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> project(const Eigen::Vector3d& p) const;
 
-/// Relaxes `mesh` on the surface made of `surface`'s faces whose entry in
-/// `face_in_surface` is nonzero. Points marked in `pinned` (layout nodes,
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Sets every point's normal to the surface's normal at its closest point
+/// (the mesh's points lie on the surface; a lifted point's own triangle, of
+/// a finely refined target, has a flat normal that can turn far from the
+/// smooth one).
+void assign_surface_normals(QuadMesh& mesh, const SurfaceProjection& surface);
+
+/// Relaxes `mesh` on `surface`. Points marked in `pinned` (layout nodes,
 /// the boundary of a disk layout) do not move.
-RelaxationResult relax_quads(QuadMesh& mesh, const embed::RefinableMesh& surface, const std::vector<char>& face_in_surface,
-                             const std::vector<char>& pinned, const RelaxationOptions& options = {});
+RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, const std::vector<char>& pinned,
+                             const RelaxationOptions& options = {});
 
 }  // namespace quad
