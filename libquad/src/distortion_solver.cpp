@@ -37,6 +37,9 @@ std::vector<RestShape> rest_shapes(const DistortionProblem& problem) {
     total += areas[t];
   }
   if (!(total > 0)) throw std::invalid_argument("distortion solver: the rest triangles have no area");
+  if (!problem.plane_metric.empty() && problem.plane_metric.size() != problem.rest.size())
+    throw std::invalid_argument("distortion solver: " + std::to_string(problem.plane_metric.size()) +
+                                " plane metrics for " + std::to_string(problem.rest.size()) + " triangles");
   const double min_area = 1e-12 * total / problem.rest.size();
   for (size_t t = 0; t < problem.rest.size(); ++t) {
     if (areas[t] <= min_area) continue;
@@ -109,8 +112,9 @@ LocalEnergy local_energy(const Eigen::Matrix2d& jacobian, const DistortionSettin
   return e;
 }
 
-/// d vec(J) / d (u0, v0, u1, v1, u2, v2) for J = edge_matrix * inverse.
-Eigen::Matrix<double, 4, 6> jacobian_derivative(const Eigen::Matrix2d& inverse) {
+/// d vec(J) / d (u0, v0, u1, v1, u2, v2) for J = metric * edge_matrix * inverse,
+/// the metric held still.
+Eigen::Matrix<double, 4, 6> jacobian_derivative(const Eigen::Matrix2d& inverse, const Eigen::Matrix2d& metric) {
   const Eigen::Vector2d c[3] = {-(inverse.row(0) + inverse.row(1)).transpose(), inverse.row(0).transpose(),
                                 inverse.row(1).transpose()};
   Eigen::Matrix<double, 4, 6> b = Eigen::Matrix<double, 4, 6>::Zero();
@@ -120,7 +124,11 @@ Eigen::Matrix<double, 4, 6> jacobian_derivative(const Eigen::Matrix2d& inverse) 
     b(2, 2 * k + 1) = c[k][0];
     b(3, 2 * k + 1) = c[k][1];
   }
-  return b;
+  // Row-major vec: vec(L J) = (L kron I) vec(J).
+  Eigen::Matrix4d metric_kron = Eigen::Matrix4d::Zero();
+  for (int i = 0; i < 2; ++i)
+    for (int k = 0; k < 2; ++k) metric_kron.block<2, 2>(2 * i, 2 * k) = metric(i, k) * Eigen::Matrix2d::Identity();
+  return metric_kron * b;
 }
 
 /// Largest t such that no triangle degenerates on [0, t) moving along `direction`.
@@ -131,7 +139,7 @@ double max_injective_step(const DistortionProblem& problem, const std::vector<Ei
     std::array<Eigen::Vector2d, 3> d;
     for (int k = 0; k < 3; ++k) {
       const CornerSource& c = problem.corners[t][k];
-      d[k] = c.variable < 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d(quarter_turn(c.quarter_turns) * direction[c.variable]);
+      d[k] = c.variable < 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d(c.rotation * direction[c.variable]);
     }
     const Eigen::Matrix2d e = edge_matrix(triangle_corners(problem, t, x)), de = edge_matrix(d);
     // det(e + t de) = a t^2 + b t + c
@@ -155,18 +163,33 @@ double max_injective_step(const DistortionProblem& problem, const std::vector<Ei
   return t_max;
 }
 
+/// The plane metric of triangle t with corners c (identity without one).
+Eigen::Matrix2d metric_at(const DistortionProblem& problem, size_t t, const std::array<Eigen::Vector2d, 3>& c) {
+  if (problem.plane_metric.empty()) return Eigen::Matrix2d::Identity();
+  return problem.plane_metric[t]((c[0] + c[1] + c[2]) / 3);
+}
+
 double energy_of(const DistortionProblem& problem, const std::vector<RestShape>& shapes,
                  const std::vector<Eigen::Vector2d>& x, const DistortionSettings& settings) {
   double energy = 0;
   for (size_t t = 0; t < problem.rest.size(); ++t) {
-    const Eigen::Matrix2d e = edge_matrix(triangle_corners(problem, t, x));
+    const auto c = triangle_corners(problem, t, x);
+    const Eigen::Matrix2d e = edge_matrix(c);
     if (!(e.determinant() > 0)) return kInfinity;
-    if (shapes[t].weight > 0) energy += shapes[t].weight * local_value(e * shapes[t].inverse, settings);
+    if (shapes[t].weight == 0) continue;
+    const Eigen::Matrix2d metric = metric_at(problem, t, c);
+    if (!(metric.determinant() > 0)) return kInfinity;
+    energy += shapes[t].weight * local_value(metric * e * shapes[t].inverse, settings);
   }
   return energy;
 }
 
 }  // namespace
+
+Eigen::Matrix2d PlaneMetric::operator()(const Eigen::Vector2d& centroid) const {
+  const Eigen::Vector2d d = centroid - origin;
+  return at + d.x() * slope[0] + d.y() * slope[1];
+}
 
 Eigen::Matrix2d quarter_turn(int turns) {
   switch (((turns % 4) + 4) % 4) {
@@ -179,7 +202,7 @@ Eigen::Matrix2d quarter_turn(int turns) {
 
 Eigen::Vector2d corner_position(const CornerSource& corner, const std::vector<Eigen::Vector2d>& x) {
   if (corner.variable < 0) return corner.offset;
-  return quarter_turn(corner.quarter_turns) * x[corner.variable] + corner.offset;
+  return corner.rotation * x[corner.variable] + corner.offset;
 }
 
 double distortion_energy(const DistortionProblem& problem, const std::vector<Eigen::Vector2d>& x,
@@ -207,11 +230,13 @@ DistortionResult minimize_distortion(const DistortionProblem& problem, std::vect
     throw std::invalid_argument("distortion solver: the start inverts " + std::to_string(inverted) + " triangles");
   const std::vector<RestShape> shapes = rest_shapes(problem);
   std::vector<Eigen::Matrix<double, 4, 6>> derivatives(shapes.size());
-  for (size_t t = 0; t < shapes.size(); ++t) derivatives[t] = jacobian_derivative(shapes[t].inverse);
+  for (size_t t = 0; t < shapes.size(); ++t) derivatives[t] = jacobian_derivative(shapes[t].inverse, Eigen::Matrix2d::Identity());
 
   DistortionResult result;
   result.x = std::move(start);
   double energy = energy_of(problem, shapes, result.x, settings);
+  if (!problem.plane_metric.empty() && !(energy < kInfinity))
+    throw std::invalid_argument("distortion solver: a plane metric at the start does not preserve orientation");
   result.energy.push_back(energy);
   const int n = problem.num_variables;
   if (n == 0) {
@@ -227,19 +252,32 @@ DistortionResult minimize_distortion(const DistortionProblem& problem, std::vect
     entries.clear();
     for (size_t t = 0; t < shapes.size(); ++t) {
       if (shapes[t].weight == 0) continue;
-      const Eigen::Matrix2d j = edge_matrix(triangle_corners(problem, t, result.x)) * shapes[t].inverse;
-      const LocalEnergy local = local_energy(j, settings);
-      const Eigen::Matrix<double, 6, 1> g = shapes[t].weight * derivatives[t].transpose() * local.gradient;
-      const Eigen::Matrix<double, 6, 6> h = shapes[t].weight * derivatives[t].transpose() * local.hessian * derivatives[t];
+      const auto corners = triangle_corners(problem, t, result.x);
+      const Eigen::Matrix2d plane_jacobian = edge_matrix(corners) * shapes[t].inverse;
+      const Eigen::Matrix2d metric = metric_at(problem, t, corners);
+      const LocalEnergy local = local_energy(metric * plane_jacobian, settings);
+      const Eigen::Matrix<double, 4, 6> derivative =
+          problem.plane_metric.empty() ? derivatives[t] : jacobian_derivative(shapes[t].inverse, metric);
+      Eigen::Matrix<double, 6, 1> g = shapes[t].weight * derivative.transpose() * local.gradient;
+      if (!problem.plane_metric.empty()) {
+        // The metric moves with the centroid, a third of each corner's move.
+        for (int a = 0; a < 2; ++a) {
+          const Eigen::Matrix2d moved = problem.plane_metric[t].slope[a] * plane_jacobian;
+          const double along = shapes[t].weight / 3 *
+                               local.gradient.dot(Eigen::Vector4d(moved(0, 0), moved(0, 1), moved(1, 0), moved(1, 1)));
+          for (int k = 0; k < 3; ++k) g[2 * k + a] += along;
+        }
+      }
+      const Eigen::Matrix<double, 6, 6> h = shapes[t].weight * derivative.transpose() * local.hessian * derivative;
       for (int a = 0; a < 3; ++a) {
         const CornerSource& ca = problem.corners[t][a];
         if (ca.variable < 0) continue;
-        const Eigen::Matrix2d ra = quarter_turn(ca.quarter_turns);
+        const Eigen::Matrix2d& ra = ca.rotation;
         gradient.segment<2>(2 * ca.variable) += ra.transpose() * g.segment<2>(2 * a);
         for (int b = 0; b < 3; ++b) {
           const CornerSource& cb = problem.corners[t][b];
           if (cb.variable < 0) continue;
-          const Eigen::Matrix2d block = ra.transpose() * h.block<2, 2>(2 * a, 2 * b) * quarter_turn(cb.quarter_turns);
+          const Eigen::Matrix2d block = ra.transpose() * h.block<2, 2>(2 * a, 2 * b) * cb.rotation;
           for (int r = 0; r < 2; ++r)
             for (int c = 0; c < 2; ++c) entries.emplace_back(2 * ca.variable + r, 2 * cb.variable + c, block(r, c));
         }

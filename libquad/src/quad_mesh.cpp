@@ -226,7 +226,7 @@ void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::
   // The seamless parametrization: patch f onto its a x b rectangle.
   const PatchMesh patch_mesh = make_patch_mesh(network);
   result.dividing_edges_split = patch_mesh.dividing_edges_split;
-  std::vector<RectanglePatch> rectangles(num_f);
+  std::vector<PolygonPatch> rectangles(num_f);
   // The point `offset` quads along side k of patch f.
   auto on_side = [&](int f, int k, int offset) -> Eigen::Vector2d {  // exact: integers
     const double a = result.patch_counts[f][0], b = result.patch_counts[f][1], o = offset;
@@ -241,10 +241,10 @@ void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::
   double rectangle_area = 0, surface_area = 0;
   for (int f = 0; f < num_f; ++f) {
     const PatchSides& ps = face_sides[f];
-    RectanglePatch& r = rectangles[f];
+    PolygonPatch& r = rectangles[f];
     r.layout_face = f;
-    r.width = result.patch_counts[f][0];
-    r.height = result.patch_counts[f][1];
+    r.loop_corner.resize(4);
+    for (int k = 0; k < 4; ++k) r.corners.push_back(on_side(f, k, 0));
     const auto& loop = patch_mesh.boundary[f];
     auto loop_position = [&](int v) {
       return static_cast<int>(std::find(loop.begin(), loop.end(), network.landmarks[v]) - loop.begin());
@@ -259,7 +259,7 @@ void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::
           r.side_nodes.push_back({loop_position(chain_end_vertex(c, ps.forward[k][i])), on_side(f, k, offsets[i + 1])});
       }
     }
-    rectangle_area += double(r.width) * r.height;
+    rectangle_area += double(result.patch_counts[f][0]) * result.patch_counts[f][1];
     for (int t : patch_mesh.faces[f]) surface_area += 0.5 * patch_mesh.mesh.face_area_normal(t).norm();
   }
   SeamlessSettings settings;

@@ -1,6 +1,7 @@
 #include "quad/seamless_parametrization.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
@@ -15,34 +16,29 @@ std::uint64_t directed_edge_key(int a, int b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
 }
 
-Eigen::Vector2d rectangle_corner(const RectanglePatch& p, int k) {
-  switch (k % 4) {
-    case 0: return {0, 0};
-    case 1: return {double(p.width), 0};
-    case 2: return {double(p.width), double(p.height)};
-    default: return {0, double(p.height)};
-  }
-}
-
 constexpr double kInsideTolerance = 1e-9;
 
 }  // namespace
 
 Eigen::Vector2d SeamlessParametrization::Motion::apply(const Eigen::Vector2d& p) const {
-  return quarter_turn(turns) * p + offset;
+  return rotation * p + offset;
 }
 
 SeamlessParametrization::Motion SeamlessParametrization::Motion::after(const Motion& first) const {
-  return {(first.turns + turns) % 4, quarter_turn(turns) * first.offset + offset};
+  return {rotation * first.rotation, rotation * first.offset + offset};
 }
 
-SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, std::vector<RectanglePatch> patches,
+SeamlessParametrization::Motion SeamlessParametrization::Motion::inverse() const {
+  return {rotation.transpose(), -(rotation.transpose() * offset)};
+}
+
+SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, std::vector<PolygonPatch> patches,
                                                  const SeamlessSettings& settings)
     : patch_mesh_(&patch_mesh), patches_(std::move(patches)) {
   const embed::RefinableMesh& mesh = patch_mesh.mesh;
   const int num_patches = static_cast<int>(patches_.size());
 
-  // Start maps: every patch onto its rectangle, each side by arc length
+  // Start maps: every patch onto its polygon, each side by arc length
   // between its corners and T-junctions. A side is cut at its T-junctions
   // into segments, each glued to one neighbour.
   struct Segment {
@@ -54,13 +50,18 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
   std::vector<std::vector<int>> loop_segment(num_patches);  // segment of each loop position (-1: a corner or T-junction)
   std::unordered_map<std::uint64_t, std::pair<int, int>> segment_of_edge;  // directed loop edge -> (patch, segment)
   for (int p = 0; p < num_patches; ++p) {
-    const RectanglePatch& rect = patches_[p];
-    const auto& loop = patch_mesh.boundary[rect.layout_face];
+    const PolygonPatch& polygon = patches_[p];
+    if (polygon.loop_corner.size() != polygon.corners.size() || polygon.corners.size() < 3)
+      throw std::invalid_argument("seamless parametrization: patch of layout face " +
+                                  std::to_string(polygon.layout_face) + " has " +
+                                  std::to_string(polygon.corners.size()) + " corners and " +
+                                  std::to_string(polygon.loop_corner.size()) + " corner positions");
+    const auto& loop = patch_mesh.boundary[polygon.layout_face];
     const int n = static_cast<int>(loop.size());
     std::vector<std::pair<int, Eigen::Vector2d>> breaks;
-    for (int k = 0; k < 4; ++k) breaks.push_back({rect.loop_corner[k], rectangle_corner(rect, k)});
-    breaks.insert(breaks.end(), rect.side_nodes.begin(), rect.side_nodes.end());
-    const int first = rect.loop_corner[0];
+    for (size_t k = 0; k < polygon.corners.size(); ++k) breaks.push_back({polygon.loop_corner[k], polygon.corners[k]});
+    breaks.insert(breaks.end(), polygon.side_nodes.begin(), polygon.side_nodes.end());
+    const int first = polygon.loop_corner[0];
     std::sort(breaks.begin(), breaks.end(),
               [&](const auto& x, const auto& y) { return (x.first - first + n) % n < (y.first - first + n) % n; });
     loop_segment[p].assign(n, -1);
@@ -80,11 +81,11 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
       break_uv.push_back(from);
     }
     const std::vector<Eigen::Vector2d> loop_uv = place_on_polygon(mesh, loop, break_at, break_uv);
-    maps.push_back(map_disk(mesh, patch_mesh.faces[rect.layout_face], loop, loop_uv));
+    maps.push_back(map_disk(mesh, patch_mesh.faces[polygon.layout_face], loop, loop_uv));
     uniform_weight_patches_ += maps.back().weights == DiskMapWeights::Uniform;
     if (maps.back().folded > 0)
-      throw std::runtime_error("patch of layout face " + std::to_string(rect.layout_face) +
-                               ": the map onto its rectangle folds " + std::to_string(maps.back().folded) +
+      throw std::runtime_error("patch of layout face " + std::to_string(polygon.layout_face) +
+                               ": the map onto its polygon folds " + std::to_string(maps.back().folded) +
                                " triangles even with uniform weights");
   }
 
@@ -105,15 +106,18 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
       partner_patch[p][s] = q;
       const Eigen::Vector2d p0 = seg.from, p1 = seg.to;
       const Eigen::Vector2d q0 = segments[q][j].to, q1 = segments[q][j].from;
-      if ((p1 - p0).squaredNorm() != (q1 - q0).squaredNorm())
+      const Eigen::Vector2d dp = p1 - p0, dq = q1 - q0;
+      const double length2 = dp.squaredNorm();
+      if (std::abs(length2 - dq.squaredNorm()) > 1e-12 * length2)
         throw std::runtime_error("layout faces " + std::to_string(patches_[p].layout_face) + " and " +
-                                 std::to_string(patches_[q].layout_face) + " give their common side " +
-                                 std::to_string((p1 - p0).norm()) + " and " + std::to_string((q1 - q0).norm()) +
-                                 " quads");
+                                 std::to_string(patches_[q].layout_face) + " give their common side the lengths " +
+                                 std::to_string(dp.norm()) + " and " + std::to_string(dq.norm()));
+      // The rotation taking dp to dq: exact for the axis-parallel integer
+      // sides of rectangles, so their transitions are exact quarter turns.
+      const double cosine = dp.dot(dq) / length2, sine = (dp.x() * dq.y() - dp.y() * dq.x()) / length2;
       Motion m;
-      for (m.turns = 0; m.turns < 4; ++m.turns)
-        if ((quarter_turn(m.turns) * (p1 - p0) - (q1 - q0)).squaredNorm() < 1e-18) break;
-      m.offset = q0 - quarter_turn(m.turns) * p0;
+      m.rotation << cosine, -sine, sine, cosine;
+      m.offset = q0 - m.rotation * p0;
       transition[p][s] = m;
     }
   }
@@ -141,7 +145,7 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
         const auto it = side_vertex_owner.find(map.vertices[lv]);
         if (it != side_vertex_owner.end()) {
           const Motion& m = transition[it->second.patch][it->second.side];
-          source = {it->second.variable, m.turns, m.offset};
+          source = {it->second.variable, m.rotation, m.offset};
           continue;
         }
       }
@@ -225,22 +229,52 @@ SurfacePoint SeamlessParametrization::surface_point(int triangle, const Eigen::V
 }
 
 std::optional<SurfacePoint> SeamlessParametrization::lift(int patch, const Eigen::Vector2d& uv, int* hint) const {
+  const auto location = locate(patch, uv, hint);
+  if (!location) return std::nullopt;
+  return surface_point(location->triangle, location->barycentric);
+}
+
+std::vector<double> SeamlessParametrization::reoptimize(std::vector<PlaneMetric> plane_metric,
+                                                        const DistortionSettings& settings) {
+  problem_.plane_metric = std::move(plane_metric);
+  DistortionResult solved = minimize_distortion(problem_, x_, settings);
+  x_ = std::move(solved.x);
+  return solved.energy;
+}
+
+void SeamlessParametrization::set_variables(std::vector<Eigen::Vector2d> x) {
+  if (x.size() != x_.size() || count_inverted(problem_, x) > 0)
+    throw std::invalid_argument("seamless parametrization: variables that do not fit or invert a triangle");
+  x_ = std::move(x);
+}
+
+std::optional<SeamlessParametrization::Location> SeamlessParametrization::walk(const Location& from,
+                                                                               const Eigen::Vector2d& uv) const {
   // Visibility walk across the charts: on crossing into another patch the
   // query point is carried along by the transition.
   const int num_triangles = static_cast<int>(problem_.rest.size());
-  int t = hint && *hint >= 0 && *hint < num_triangles && triangle_patch_[*hint] == patch ? *hint : first_triangle_[patch];
-  Motion into_current;
+  int t = from.triangle;
+  Motion into_current = from.into_triangle_chart;
   for (int step = 0; step < 4 * num_triangles + 16; ++step) {
     const Eigen::Vector3d bary = barycentric(t, into_current.apply(uv));
     int k;
-    if (bary.minCoeff(&k) >= -kInsideTolerance) {
-      if (hint && triangle_patch_[t] == patch) *hint = t;
-      return surface_point(t, bary);
-    }
+    if (bary.minCoeff(&k) >= -kInsideTolerance) return Location{t, into_current, bary};
     const int next = neighbours_[t][k];
     if (next < 0) break;
     into_current = crossing_[t][k].after(into_current);
     t = next;
+  }
+  return std::nullopt;
+}
+
+std::optional<SeamlessParametrization::Location> SeamlessParametrization::locate(int patch, const Eigen::Vector2d& uv,
+                                                                                 int* hint) const {
+  const int num_triangles = static_cast<int>(problem_.rest.size());
+  const int t = hint && *hint >= 0 && *hint < num_triangles && triangle_patch_[*hint] == patch ? *hint
+                                                                                              : first_triangle_[patch];
+  if (const auto found = walk({t, Motion{}, {}}, uv)) {
+    if (hint && triangle_patch_[found->triangle] == patch) *hint = found->triangle;
+    return found;
   }
   // The walk cycled on round-off or left the layout: scan this chart and
   // those up to two patches away, each seen through the first chain of
@@ -261,21 +295,19 @@ std::optional<SurfacePoint> SeamlessParametrization::lift(int patch, const Eigen
     }
     frontier = std::move(reached);
   }
-  int best = -1;
+  Location best;
   double best_min = -std::numeric_limits<double>::infinity();
-  Eigen::Vector3d best_bary;
   for (int s = 0; s < num_triangles; ++s) {
     const auto it = motion_into_patch.find(triangle_patch_[s]);
     if (it == motion_into_patch.end()) continue;
     const Eigen::Vector3d bary = barycentric(s, it->second.apply(uv));
     if (bary.minCoeff() > best_min) {
       best_min = bary.minCoeff();
-      best = s;
-      best_bary = bary;
+      best = {s, it->second, bary};
     }
   }
-  if (best < 0 || best_min < -kInsideTolerance) return std::nullopt;
-  return surface_point(best, best_bary);
+  if (best.triangle < 0 || best_min < -kInsideTolerance) return std::nullopt;
+  return best;
 }
 
 }  // namespace quad

@@ -4,6 +4,7 @@
 #include "embed/shapes.hpp"
 #include "quad/distortion_solver.hpp"
 
+#include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -64,6 +65,18 @@ FlatGrid flat_grid(const std::function<Eigen::Vector2d(const Eigen::Vector2d&)>&
   return g;
 }
 
+/// The unit right triangle with corners (0, 0) and (1, 0) pinned and the
+/// third free.
+DistortionProblem unit_triangle_one_free_corner() {
+  DistortionProblem p;
+  p.rest = {{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0)}};
+  CornerSource o, x_axis, free_corner{0};
+  x_axis.offset = {1, 0};
+  p.corners = {{o, x_axis, free_corner}};
+  p.num_variables = 1;
+  return p;
+}
+
 }  // namespace
 
 TEST_CASE("minimize_distortion: a flat grid returns to the identity", "[quad][solver]") {
@@ -115,8 +128,9 @@ TEST_CASE("minimize_distortion: copies related by a quarter turn", "[quad][solve
             {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(1, 1, 0), Eigen::Vector3d(0, 1, 0)}};
   const Eigen::Vector2d shift(5, 2);
   CornerSource pinned;  // (0, 0)
-  CornerSource a{0, 0, {0, 0}}, b{1, 0, {0, 0}};
-  CornerSource a_turned{0, 1, shift}, b_turned{1, 1, shift}, c_turned{2, 1, shift};
+  const Eigen::Matrix2d turn = quarter_turn(1);
+  CornerSource a{0}, b{1};
+  CornerSource a_turned{0, turn, shift}, b_turned{1, turn, shift}, c_turned{2, turn, shift};
   p.corners = {{pinned, a, b}, {a_turned, c_turned, b_turned}};
   p.num_variables = 3;
   const std::vector<Eigen::Vector2d> start = {{1.3, 0.1}, {0.2, 0.8}, {1.1, 0.9}};
@@ -129,10 +143,82 @@ TEST_CASE("minimize_distortion: copies related by a quarter turn", "[quad][solve
   REQUIRE(r.x[0].norm() == Approx(1).epsilon(1e-6));
 }
 
+TEST_CASE("minimize_distortion: copies related by a rotation of 60 degrees", "[quad][solver]") {
+  // Two equilateral triangles sharing an edge, the second seen through a
+  // rotation by 60 degrees plus a shift (as polygon charts of a triangle
+  // layout are glued); the isometry exists, so the energy ends at 4.
+  DistortionProblem p;
+  const double h = std::sqrt(3.0) / 2;
+  p.rest = {{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0.5, h, 0)},
+            {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(1.5, h, 0), Eigen::Vector3d(0.5, h, 0)}};
+  const Eigen::Matrix2d turn = Eigen::Rotation2Dd(M_PI / 3).toRotationMatrix();
+  const Eigen::Vector2d shift(-3, 7);
+  CornerSource pinned, a{0}, b{1};
+  CornerSource a_turned{0, turn, shift}, b_turned{1, turn, shift}, c_turned{2, turn, shift};
+  p.corners = {{pinned, a, b}, {a_turned, c_turned, b_turned}};
+  p.num_variables = 3;
+  const std::vector<Eigen::Vector2d> start = {{1.2, 0.1}, {0.4, 0.7}, {1.3, 1.0}};
+  REQUIRE(count_inverted(p, start) == 0);
+  const DistortionResult r = minimize_distortion(p, start);
+  REQUIRE(r.energy.back() == Approx(4).epsilon(1e-9));
+  // In the first chart: |a| = |b| = |a - b| = 1, and the far corner c seen
+  // through the rotation is at distance 1 from both a and b.
+  REQUIRE(r.x[0].norm() == Approx(1).epsilon(1e-6));
+  REQUIRE(r.x[1].norm() == Approx(1).epsilon(1e-6));
+  REQUIRE((r.x[0] - r.x[1]).norm() == Approx(1).epsilon(1e-6));
+  const Eigen::Vector2d a2 = turn * r.x[0] + shift, b2 = turn * r.x[1] + shift, c2 = turn * r.x[2] + shift;
+  REQUIRE((c2 - a2).norm() == Approx(1).epsilon(1e-6));
+  REQUIRE((c2 - b2).norm() == Approx(1).epsilon(1e-6));
+}
+
+TEST_CASE("minimize_distortion: a plane metric measures the map after it", "[quad][solver]") {
+  // One right triangle, two corners pinned. With the shear L = [1 1; 0 1]
+  // as plane metric the energy is that of L J, whose isometry puts the free
+  // corner at L^-1 (0, 1) = (-1, 1) given the pinned corner L^-1 (1, 0) = (1, 0).
+  DistortionProblem p = unit_triangle_one_free_corner();
+  p.plane_metric = {PlaneMetric{(Eigen::Matrix2d() << 1, 1, 0, 1).finished()}};
+  const DistortionResult r = minimize_distortion(p, {{0.3, 0.4}});
+  REQUIRE(r.energy.back() == Approx(4).epsilon(1e-9));
+  REQUIRE((r.x[0] - Eigen::Vector2d(-1, 1)).norm() < 1e-6);
+  // Without the metric the same start goes to the identity.
+  p.plane_metric.clear();
+  const DistortionResult plain = minimize_distortion(p, {{0.3, 0.4}});
+  REQUIRE((plain.x[0] - Eigen::Vector2d(0, 1)).norm() < 1e-6);
+  // A metric that reverses orientation is refused.
+  p.plane_metric = {PlaneMetric{Eigen::Vector2d(-1, 1).asDiagonal()}};
+  REQUIRE_THROWS_AS(minimize_distortion(p, {{0.3, 0.4}}), std::invalid_argument);
+}
+
+TEST_CASE("minimize_distortion: a plane metric that moves with the triangle", "[quad][solver]") {
+  // The metric grows along x and shears along y with the centroid: the
+  // solver's gradient must include that motion, or it stops where a small
+  // move of the free corner still lowers the energy.
+  DistortionProblem p = unit_triangle_one_free_corner();
+  PlaneMetric metric;
+  metric.origin = {0.4, 0.3};
+  metric.slope = {(Eigen::Matrix2d() << 0.8, 0, 0, 0.3).finished(), (Eigen::Matrix2d() << 0, 0.5, 0, 0).finished()};
+  p.plane_metric = {metric};
+  DistortionSettings settings;
+  settings.relative_tolerance = 1e-14;
+  const DistortionResult r = minimize_distortion(p, {{0.2, 0.9}}, settings);
+  for (size_t i = 1; i < r.energy.size(); ++i) REQUIRE(r.energy[i] <= r.energy[i - 1]);
+  const double best = distortion_energy(p, r.x);
+  REQUIRE(best == Approx(r.energy.back()));
+  for (const Eigen::Vector2d step : {Eigen::Vector2d(1e-4, 0), Eigen::Vector2d(-1e-4, 0), Eigen::Vector2d(0, 1e-4),
+                                     Eigen::Vector2d(0, -1e-4)})
+    REQUIRE(distortion_energy(p, {r.x[0] + step}) >= best - 1e-12);
+  // Held still at the start's metric, the optimum is elsewhere.
+  PlaneMetric still = metric;
+  still.slope = {Eigen::Matrix2d::Zero(), Eigen::Matrix2d::Zero()};
+  p.plane_metric = {still};
+  const DistortionResult frozen = minimize_distortion(p, {{0.2, 0.9}}, settings);
+  REQUIRE((frozen.x[0] - r.x[0]).norm() > 1e-2);
+}
+
 TEST_CASE("minimize_distortion: refuses an inverted start", "[quad][solver]") {
   DistortionProblem p;
   p.rest = {{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0)}};
-  CornerSource o, b{0, 0, {0, 0}}, c;
+  CornerSource o, b{0}, c;
   c.offset = {0, 1};
   p.corners = {{o, b, c}};
   p.num_variables = 1;

@@ -412,12 +412,15 @@ TEST_CASE("SeamlessParametrization: injective, corners pinned, charts glued acro
   const quad::PatchMesh pm = quad::make_patch_mesh(e.network);
   const auto& layout = e.layout;
   constexpr int kSize = 5;  // every side 5 quads: consistent on a cube
-  std::vector<quad::RectanglePatch> rectangles;
+  const Eigen::Vector2d corner_uv[4] = {{0, 0}, {kSize, 0}, {kSize, kSize}, {0, kSize}};
+  std::vector<quad::PolygonPatch> rectangles;
   for (auto f : layout.faces()) {
-    quad::RectanglePatch r;
+    quad::PolygonPatch r;
     r.layout_face = f.idx();
-    for (int k = 0; k < 4; ++k) r.loop_corner[k] = pm.corner_index[f.idx()][k];
-    r.width = r.height = kSize;
+    for (int k = 0; k < 4; ++k) {
+      r.loop_corner.push_back(pm.corner_index[f.idx()][k]);
+      r.corners.push_back(corner_uv[k]);
+    }
     rectangles.push_back(r);
   }
   quad::SeamlessSettings settings;
@@ -430,7 +433,6 @@ TEST_CASE("SeamlessParametrization: injective, corners pinned, charts glued acro
   for (size_t i = 1; i < energy.size(); ++i) REQUIRE(energy[i] <= energy[i - 1]);
 
   // A landmark is at its rectangle's corner in every chart it appears in.
-  const Eigen::Vector2d corner_uv[4] = {{0, 0}, {kSize, 0}, {kSize, kSize}, {0, kSize}};
   int landmark_corners = 0;
   for (size_t t = 0; t < param.triangle_faces().size(); ++t) {
     const int f = param.triangle_patch()[t];

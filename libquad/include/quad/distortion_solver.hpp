@@ -15,9 +15,16 @@
 // of surface blown up around a layout corner costs what it spoils.
 //
 // A corner's position is an affine function of one free 2D variable (a
-// rotation by quarter turns, then a translation) or a constant. That covers
-// plain charts (identity), seamless charts whose copies of one vertex are
-// related by the layout's transition functions, and pinned corners.
+// rotation, then a translation) or a constant. That covers plain charts
+// (identity), seamless charts whose copies of one vertex are related by the
+// layout's transition functions, and pinned corners.
+//
+// A triangle may carry a plane metric L: its energy is then f(L J), the
+// distortion of the plane map followed by L. An inter-surface map measures
+// A's triangles against B this way, L being the inverse of B's chart where
+// the triangle lies; L then moves with the triangle, to first order: affine
+// in the triangle's centroid (gradients exact for that model, Hessians with
+// L held still).
 #include <Eigen/Core>
 #include <array>
 #include <functional>
@@ -25,22 +32,34 @@
 
 namespace quad {
 
-/// Position of a triangle corner: R^quarter_turns * x[variable] + offset,
-/// or `offset` alone when variable is -1 (pinned).
+/// Position of a triangle corner: rotation * x[variable] + offset, or
+/// `offset` alone when variable is -1 (pinned).
 struct CornerSource {
   int variable = -1;
-  int quarter_turns = 0;  ///< counter-clockwise, 0..3
+  Eigen::Matrix2d rotation = Eigen::Matrix2d::Identity();
   Eigen::Vector2d offset = Eigen::Vector2d::Zero();
 };
 
 /// The problem: every triangle's rest shape (its 3D corners, already in the
 /// units wanted in the plane) and where its three planar corners come from.
+/// L(c) = at + (c - origin).x() slope[0] + (c - origin).y() slope[1], c the
+/// triangle's centroid in the plane.
+struct PlaneMetric {
+  Eigen::Matrix2d at = Eigen::Matrix2d::Identity();
+  std::array<Eigen::Matrix2d, 2> slope{Eigen::Matrix2d::Zero(), Eigen::Matrix2d::Zero()};
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d operator()(const Eigen::Vector2d& centroid) const;
+};
+
 /// Rest triangles with (nearly) no area carry no energy but still must not
 /// invert.
 struct DistortionProblem {
   std::vector<std::array<Eigen::Vector3d, 3>> rest;
   std::vector<std::array<CornerSource, 3>> corners;
   int num_variables = 0;
+  /// Per triangle, L above (positive determinant where the energy is
+  /// evaluated; elsewhere the energy is infinite); empty: the identity.
+  std::vector<PlaneMetric> plane_metric;
 };
 
 struct DistortionSettings {

@@ -1,15 +1,17 @@
 #pragma once
-// A seamless parametrization of a quad layout's patches: patch f maps onto
-// its a x b rectangle, the layout vertices pinned at the rectangle corners,
-// and across every layout edge the two charts are related by the rigid
-// motion (a rotation by a multiple of 90 degrees) that glues the two
-// rectangles' sides. The vertices on an embedded path are not tied to their
-// rectangle's side: each has one position, seen from both patches through
-// that transition, so the rectangle sides (the iso-lines that become the
-// quad mesh's patch boundaries) move across the surface where that lowers the
-// distortion. The embedded paths give only the start and the combinatorics.
+// A seamless parametrization of a layout's patches: patch f maps onto a
+// convex polygon (a quad patch onto its a x b rectangle), the layout
+// vertices pinned at the polygon's corners, and across every layout edge the
+// two charts are related by the rigid motion that glues the two polygons'
+// sides (for rectangles, a rotation by a multiple of 90 degrees). The
+// vertices on an embedded path are not tied to their polygon's side: each
+// has one position, seen from both patches through that transition, so the
+// sides (the iso-lines that become the quad mesh's patch boundaries, or
+// where an inter-surface map glues its patches) move across the surface
+// where that lowers the distortion. The embedded paths give only the start
+// and the combinatorics.
 //
-// Start: a mean-value Tutte map of every patch onto its rectangle (sides by
+// Start: a mean-value Tutte map of every patch onto its polygon (sides by
 // arc length). Then the distortion of all patches together is minimized with
 // no triangle ever inverting (distortion_solver.hpp).
 #include "quad/patch_parametrization.hpp"
@@ -22,15 +24,15 @@
 
 namespace quad {
 
-/// One patch's rectangle: layout face, the positions in its boundary loop
-/// (PatchMesh::boundary) of the rectangle's corners (0,0), (width,0),
-/// (width,height), (0,height), counter-clockwise, and the size in quads;
-/// T-junctions (loop position, point on a side at an integer position),
-/// where a side meets two neighbours.
-struct RectanglePatch {
+/// One patch's polygon: layout face, the positions in its boundary loop
+/// (PatchMesh::boundary) of the polygon's corners, counter-clockwise, and
+/// the corners' positions; sides glued to each other must have the same
+/// length. Side nodes: (loop position, point on a side) where a side meets
+/// two neighbours (a quad layout's T-junctions).
+struct PolygonPatch {
   int layout_face = -1;
-  std::array<int, 4> loop_corner{};
-  int width = 1, height = 1;
+  std::vector<int> loop_corner;
+  std::vector<Eigen::Vector2d> corners;
   std::vector<std::pair<int, Eigen::Vector2d>> side_nodes;
 };
 
@@ -53,14 +55,38 @@ class SeamlessParametrization {
 public:
   /// @throw std::runtime_error if a patch's start map folds, or if two patches
   /// meeting at a layout edge give its side different lengths.
-  SeamlessParametrization(const PatchMesh& patch_mesh, std::vector<RectanglePatch> patches,
+  SeamlessParametrization(const PatchMesh& patch_mesh, std::vector<PolygonPatch> patches,
                           const SeamlessSettings& settings = {});
-  SeamlessParametrization(PatchMesh&&, std::vector<RectanglePatch>, const SeamlessSettings& = {}) = delete;
+  SeamlessParametrization(PatchMesh&&, std::vector<PolygonPatch>, const SeamlessSettings& = {}) = delete;
 
-  /// The surface point at `uv` of patch `patch`'s chart (its rectangle; points
-  /// past a side are found in the neighbouring chart). nullopt if no triangle
-  /// holds it (outside a disk layout). `hint`: a triangle to start the walk
-  /// from, set to the one found.
+  /// A rigid motion of the plane: p -> rotation p + offset.
+  struct Motion {
+    Eigen::Matrix2d rotation = Eigen::Matrix2d::Identity();
+    Eigen::Vector2d offset = Eigen::Vector2d::Zero();
+    Eigen::Vector2d apply(const Eigen::Vector2d& p) const;
+    Motion after(const Motion& first) const;  ///< this o first
+    Motion inverse() const;
+  };
+  /// Where a point of a chart is: the problem triangle that holds it, the
+  /// motion from the chart asked about into that triangle's chart, and the
+  /// point's barycentric coordinates there.
+  struct Location {
+    int triangle = -1;
+    Motion into_triangle_chart;
+    Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();
+  };
+  /// The point at `uv` of patch `patch`'s chart (its polygon; points past a
+  /// side are found in the neighbouring chart). nullopt if no triangle holds
+  /// it (outside a disk layout). `hint`: a triangle to start the walk from,
+  /// set to the one found when it is in `patch`.
+  std::optional<Location> locate(int patch, const Eigen::Vector2d& uv, int* hint = nullptr) const;
+  /// The point `uv` of the chart that `from.into_triangle_chart` maps into
+  /// the chart of `from.triangle`, found by walking straight from there;
+  /// nullopt if the walk leaves the layout or does not end. Near a landmark
+  /// the charts form a cone, where a long walk can go round the wrong side:
+  /// walks from a nearby known location are the ones to trust.
+  std::optional<Location> walk(const Location& from, const Eigen::Vector2d& uv) const;
+  /// The surface point at `uv` of patch `patch`'s chart (see locate).
   std::optional<SurfacePoint> lift(int patch, const Eigen::Vector2d& uv, int* hint = nullptr) const;
 
   const DistortionProblem& problem() const { return problem_; }
@@ -78,17 +104,21 @@ public:
   const std::vector<int>& triangle_faces() const { return triangle_face_; }
   /// Per problem triangle, its patch's uv of its corners.
   std::array<Eigen::Vector2d, 3> triangle_uv(int triangle) const;
+  /// The triangle across the edge opposite corner k of `triangle` (-1: none),
+  /// and the motion from this triangle's chart into that one's.
+  int neighbour(int triangle, int k) const { return neighbours_[triangle][k]; }
+  const Motion& crossing(int triangle, int k) const { return crossing_[triangle][k]; }
+  /// Minimizes again from the current charts, each triangle's energy now
+  /// measured after its plane metric (DistortionProblem::plane_metric, one
+  /// per problem triangle). Returns the solver's energies.
+  std::vector<double> reoptimize(std::vector<PlaneMetric> plane_metric, const DistortionSettings& settings);
+  /// Puts the charts back to earlier variables (from variables()).
+  /// @throw std::invalid_argument if they invert a triangle or have the wrong size.
+  void set_variables(std::vector<Eigen::Vector2d> x);
 
 private:
-  /// A rigid motion of the plane: p -> R^turns p + offset.
-  struct Motion {
-    int turns = 0;
-    Eigen::Vector2d offset = Eigen::Vector2d::Zero();
-    Eigen::Vector2d apply(const Eigen::Vector2d& p) const;
-    Motion after(const Motion& first) const;  ///< this o first
-  };
   const PatchMesh* patch_mesh_;
-  std::vector<RectanglePatch> patches_;
+  std::vector<PolygonPatch> patches_;
   DistortionProblem problem_;
   std::vector<Eigen::Vector2d> x_;
   std::vector<double> energy_;
