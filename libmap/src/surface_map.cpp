@@ -1,16 +1,20 @@
 #include "map/surface_map.hpp"
 
+#include "chart_pair.hpp"
+
 #include "embed/errors.hpp"
-#include "quad/patch_parametrization.hpp"
+#include "quad/seamless_parametrization.hpp"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Simple_cartesian.h>
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include <algorithm>
 #include <chrono>
+#include <future>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -72,59 +76,210 @@ SurfacePoint at_vertex(const embed::RefinableMesh& mesh, int v) {
   return p;
 }
 
-/// Arc-length fraction of every vertex along a path.
-std::vector<double> arc_fractions(const embed::RefinableMesh& mesh, const std::vector<int>& path) {
-  std::vector<double> t{0};
-  for (size_t i = 0; i + 1 < path.size(); ++i)
-    t.push_back(t.back() + (mesh.position(path[i + 1]) - mesh.position(path[i])).norm());
-  for (double& x : t) x /= t.back();
-  return t;
+/// The common domain: layout face f as the regular polygon of unit side, its
+/// corners where the patch mesh's loop has them.
+std::vector<quad::PolygonPatch> domain_polygons(const quad::PatchMesh& patch_mesh, int num_faces) {
+  std::vector<quad::PolygonPatch> polygons(num_faces);
+  for (int f = 0; f < num_faces; ++f) {
+    quad::PolygonPatch& p = polygons[f];
+    p.layout_face = f;
+    p.loop_corner = patch_mesh.corner_index[f];
+    const auto corners = quad::regular_polygon(static_cast<int>(p.loop_corner.size()));
+    const double side = (corners[1] - corners[0]).norm();
+    for (const auto& c : corners) p.corners.push_back(c / side);
+  }
+  return polygons;
 }
 
-/// The point at arc fraction t along a path (given its fractions).
-Eigen::Vector3d point_at(const embed::RefinableMesh& mesh, const std::vector<int>& path,
-                         const std::vector<double>& fractions, double t) {
-  const auto it = std::upper_bound(fractions.begin(), fractions.end(), t);
-  const size_t i = std::clamp<size_t>(static_cast<size_t>(it - fractions.begin()), 1, path.size() - 1);
-  const double span = fractions[i] - fractions[i - 1];
-  const double s = span > 0 ? std::clamp((t - fractions[i - 1]) / span, 0.0, 1.0) : 0.0;
-  return (1 - s) * mesh.position(path[i - 1]) + s * mesh.position(path[i]);
+/// The composed map's energy: MIPS, the conformal distortion, per area of
+/// A. It is at least 4 at every point and 4 exactly where the map is a
+/// similarity, however B's metric is read, so a mesh mapped onto itself
+/// stays near the identity (measured in part per area of B,
+/// DistortionSettings::plane_area_weight, the map can gain by errors of
+/// that reading). Blends with the symmetric Dirichlet energy, or half per
+/// area of B, gave more flipped triangles on cat/horse and the rabbits
+/// (docs/BENCHMARKS.md).
+const quad::DistortionSettings kMapEnergy{1.0, 0.0, 0, 0, {}};
+
+/// Each model's own chart is the start of the map's optimization, and how
+/// well the two charts fit decides most of the map's distortion: on
+/// cat/horse 10, 20, 30, 40 and 50 iterations gave mean conformal ratios
+/// of 2.30, 2.25, 2.15, 2.05 and 2.00 and 130, 81, 50, 39 and 38 flipped
+/// triangles (both charts: 7 s at 10, 28 s at 40; 100 took 70 s and gave
+/// 2.16 and 46). The domain's cone angles (60 degrees per triangle at a
+/// landmark) are far from the surfaces', so the charts themselves stay
+/// distorted; only their fit matters.
+constexpr int kChartIterations = 40;
+
+/// One model's chart onto the domain, its plane unit chosen so that the
+/// domain's area is the model's.
+Chart make_chart(const quad::PatchMesh& patch_mesh, const std::vector<quad::PolygonPatch>& polygons, int iterations) {
+  double domain_area = 0, surface_area = 0;
+  for (const auto& p : polygons) {
+    const size_t n = p.corners.size();
+    for (size_t k = 0; k < n; ++k) {
+      const Eigen::Vector2d a = p.corners[k], b = p.corners[(k + 1) % n];
+      domain_area += 0.5 * (a.x() * b.y() - a.y() * b.x());
+    }
+    for (int t : patch_mesh.faces[p.layout_face]) surface_area += 0.5 * patch_mesh.mesh.face_area_normal(t).norm();
+  }
+  quad::SeamlessSettings settings;
+  settings.unit_length = std::sqrt(surface_area / domain_area);
+  // The composed map's energy, so that the start is already of its kind.
+  settings.solver = {kMapEnergy.conformal_weight, 0.0, iterations, 1e-4, {}};
+  return quad::SeamlessParametrization(patch_mesh, polygons, settings);
 }
 
-/// The map from the original vertices of `from` to the original mesh of `to`.
-VertexMap one_way(const embed::PathNetwork& from, const embed::RefinableMesh& from_mesh, const embed::PathNetwork& to,
-                  const embed::RefinableMesh& to_mesh) {
+/// A triangle's edge matrix in an orthonormal frame of its plane.
+Eigen::Matrix2d frame_edges(const std::array<Eigen::Vector3d, 3>& p) {
+  const Eigen::Vector3d e1 = p[1] - p[0], e2 = p[2] - p[0];
+  const double l1 = e1.norm();
+  Eigen::Matrix2d m;
+  m << l1, e1.dot(e2) / l1, 0, e1.cross(e2).norm() / l1;
+  return m;
+}
+
+/// The metric tensor of a chart's inverse (domain -> surface, in model units
+/// of that chart) on one of its triangles, in the triangle's own chart.
+Eigen::Matrix2d triangle_metric(const Chart& chart, int triangle) {
+  const auto corners = chart.triangle_uv(triangle);
+  Eigen::Matrix2d plane;
+  plane.col(0) = corners[1] - corners[0];
+  plane.col(1) = corners[2] - corners[0];
+  const Eigen::Matrix2d jacobian = frame_edges(chart.problem().rest[triangle]) * plane.inverse();
+  return jacobian.transpose() * jacobian;
+}
+
+/// Per triangle and corner, the chart's metric at that corner's vertex, in
+/// the triangle's own chart: the mean of the triangles around the vertex,
+/// each turned into this chart by the transitions crossed on the way. Read
+/// between the corners by barycentric coordinates, the metric is then
+/// continuous, so the map's energy does not jump when a point crosses an
+/// edge of the chart. At a landmark the transitions round the vertex do not
+/// come back to the identity (the domain's cone), there is no common frame,
+/// and each triangle keeps its own metric.
+std::vector<std::array<Eigen::Matrix2d, 3>> corner_metrics(const Chart& chart, const quad::PatchMesh& patches) {
+  const int num_triangles = static_cast<int>(chart.triangle_faces().size());
+  std::vector<Eigen::Matrix2d> own(num_triangles);
+  for (int t = 0; t < num_triangles; ++t) own[t] = triangle_metric(chart, t);
+  std::vector<std::array<Eigen::Matrix2d, 3>> metric(num_triangles);
+  for (int t = 0; t < num_triangles; ++t) {
+    const auto tv = patches.mesh.face_vertices(chart.triangle_faces()[t]);
+    for (int k = 0; k < 3; ++k) {
+      const int v = tv[k];
+      Eigen::Matrix2d sum = own[t];
+      int count = 1;
+      // Round the vertex: leave each triangle across its other edge at v.
+      int current = t, across = (k + 1) % 3;  // the edge opposite corner `across`
+      Chart::Motion into_current;             // from t's chart into current's
+      bool closed = false;
+      for (int step = 0; step < 64; ++step) {
+        const int next = chart.neighbour(current, across);
+        if (next < 0) break;
+        into_current = chart.crossing(current, across).after(into_current);
+        if (next == t) {
+          closed = true;
+          break;
+        }
+        const Eigen::Matrix2d& r = into_current.rotation;
+        sum += r.transpose() * own[next] * r;
+        ++count;
+        // In `next`, the edge at v that was not crossed: the one opposite
+        // the far end of the crossed edge.
+        const auto nv = patches.mesh.face_vertices(chart.triangle_faces()[next]);
+        const auto cv = patches.mesh.face_vertices(chart.triangle_faces()[current]);
+        const int shared_far = cv[(across + 1) % 3] == v ? cv[(across + 2) % 3] : cv[(across + 1) % 3];
+        for (int j = 0; j < 3; ++j)
+          if (nv[j] == shared_far) across = j;
+        current = next;
+      }
+      const bool flat = closed && (into_current.rotation - Eigen::Matrix2d::Identity()).norm() < 1e-9;
+      metric[t][k] = flat ? Eigen::Matrix2d(sum / count) : own[t];
+    }
+  }
+  return metric;
+}
+
+/// Per triangle of A's chart, B's metric under it as the solver's plane
+/// metric: L^T L is B's metric tensor at the triangle's centroid (`located`
+/// in B), seen from A's patch chart; if `moving`, L's slope is that of the
+/// tensor read linearly across B's triangle there, else 0.
+std::vector<quad::PlaneMetric> metric_under(const Chart& a_chart, const Chart& b_chart,
+                                            const std::vector<std::array<Eigen::Matrix2d, 3>>& b_metric,
+                                            const std::vector<Chart::Location>& located, bool moving) {
+  std::vector<quad::PlaneMetric> metric(located.size());
+  for (size_t t = 0; t < located.size(); ++t) {
+    const Chart::Location& where = located[t];
+    const auto& g = b_metric[where.triangle];
+    const Eigen::Matrix2d& r = where.into_triangle_chart.rotation;
+    Eigen::Vector3d bary = where.barycentric.cwiseMax(0.0);
+    bary /= bary.sum();
+    const Eigen::Matrix2d tensor = r.transpose() * (bary[0] * g[0] + bary[1] * g[1] + bary[2] * g[2]) * r;
+    const Eigen::Matrix2d u = Eigen::LLT<Eigen::Matrix2d>(tensor).matrixU();
+    quad::PlaneMetric& m = metric[t];
+    m.at = u;
+    const auto uv = a_chart.triangle_uv(static_cast<int>(t));
+    m.origin = (uv[0] + uv[1] + uv[2]) / 3;
+    if (!moving) continue;
+    // d(beta_1, beta_2)/dc = P^-1 R, P B's edge matrix; beta_0 = 1 - beta_1 - beta_2.
+    const auto corners = b_chart.triangle_uv(where.triangle);
+    Eigen::Matrix2d plane;
+    plane.col(0) = corners[1] - corners[0];
+    plane.col(1) = corners[2] - corners[0];
+    const Eigen::Matrix2d dbeta = plane.inverse() * r;
+    const Eigen::Matrix2d u_inverse = u.inverse();
+    for (int a = 0; a < 2; ++a) {
+      const Eigen::Matrix2d d_tensor = r.transpose() * (dbeta(0, a) * (g[1] - g[0]) + dbeta(1, a) * (g[2] - g[0])) * r;
+      // The upper Cholesky factor's derivative: dU = phi(U^-T dG U^-1) U,
+      // phi keeping the upper triangle with half the diagonal.
+      Eigen::Matrix2d x = u_inverse.transpose() * d_tensor * u_inverse;
+      x(1, 0) = 0;
+      x(0, 0) /= 2;
+      x(1, 1) /= 2;
+      m.slope[a] = x * u;
+    }
+  }
+  return metric;
+}
+
+double composed_energy(const Chart& chart, std::vector<quad::PlaneMetric> metric) {
+  quad::DistortionProblem problem = chart.problem();
+  problem.plane_metric = std::move(metric);
+  return quad::distortion_energy(problem, chart.variables(), kMapEnergy);
+}
+
+/// The map from the original vertices of `from` (those of `from_mesh`) to
+/// the original mesh `to_mesh`: each vertex's chart coordinates walked to in
+/// the other chart from its triangle's centroid (`located` there);
+/// landmarks exactly onto landmarks.
+VertexMap lift_vertices(const embed::PathNetwork& from, const embed::RefinableMesh& from_mesh,
+                        const quad::PatchMesh& from_patches, const Chart& from_chart, const embed::PathNetwork& to,
+                        const embed::RefinableMesh& to_mesh, const SurfaceLocator& on_to_mesh,
+                        const quad::PatchMesh& to_patches, const Chart& to_chart,
+                        const std::vector<Chart::Location>& located) {
   const int n = from_mesh.num_vertices();
   VertexMap m;
   m.image.resize(n);
+  std::vector<char> done(n, 0);
   for (size_t i = 0; i < from.landmarks.size(); ++i) {
     m.image[from.landmarks[i]] = at_vertex(to_mesh, to.landmarks[i]);
+    done[from.landmarks[i]] = 1;
   }
-  const SurfaceLocator locator(to_mesh);
-  for (size_t e = 0; e < from.paths.size(); ++e) {
-    const auto& path = from.paths[e];
-    const auto t = arc_fractions(from.mesh, path);
-    const auto& partner = to.paths[e];
-    const auto partner_t = arc_fractions(to.mesh, partner);
-    for (size_t i = 1; i + 1 < path.size(); ++i) {
-      if (path[i] >= n) continue;  // made by refinement
-      m.image[path[i]] = locator.locate(point_at(to.mesh, partner, partner_t, t[i]));
-    }
-  }
-  const quad::PatchMesh from_patches = quad::make_patch_mesh(from), to_patches = quad::make_patch_mesh(to);
-  const auto& layout = from.layout_mesh();
-  for (auto l_f : layout.faces()) {
-    const auto polygon = quad::regular_polygon(static_cast<int>(layout.valence(l_f)));
-    const quad::PatchParametrization source(from_patches, l_f.idx(), polygon);
-    const quad::PatchParametrization target(to_patches, l_f.idx(), polygon);
-    const auto& dm = source.map();
-    int hint = 0;
-    for (size_t i = dm.num_boundary; i < dm.vertices.size(); ++i) {
-      const int v = dm.vertices[i];
-      if (v >= n) continue;
-      const auto p = target.lift(dm.uv[i], &hint);
-      if (!p) throw std::logic_error("patch " + std::to_string(l_f.idx()) + ": a point maps outside its partner");
-      m.image[v] = locator.locate(p->position);
+  for (size_t t = 0; t < from_chart.triangle_faces().size(); ++t) {
+    const auto fv = from_patches.mesh.face_vertices(from_chart.triangle_faces()[t]);
+    const auto uv = from_chart.triangle_uv(static_cast<int>(t));
+    for (int k = 0; k < 3; ++k) {
+      const int v = fv[k];
+      if (v >= n || done[v]) continue;  // made by refinement, or mapped already
+      const auto p = to_chart.walk(located[t], uv[k]);
+      if (!p) throw std::logic_error("a point of layout face " + std::to_string(from_chart.triangle_patch()[t]) +
+                                     " maps outside its partner");
+      const auto tv = to_patches.mesh.face_vertices(to_chart.triangle_faces()[p->triangle]);
+      Eigen::Vector3d bary = p->barycentric.cwiseMax(0.0);  // round-off just outside an edge
+      bary /= bary.sum();
+      m.image[v] = on_to_mesh.locate(bary[0] * to_patches.mesh.position(tv[0]) + bary[1] * to_patches.mesh.position(tv[1]) +
+                                  bary[2] * to_patches.mesh.position(tv[2]));
+      done[v] = 1;
     }
   }
   // Vertices left are outside every patch (beyond a disk layout): face -1.
@@ -283,16 +438,148 @@ Distortion measure_distortion(const embed::RefinableMesh& source, const VertexMa
   return d;
 }
 
+namespace {
+
+/// One map through the two charts: both made with `chart_iterations`, then
+/// A's optimized for the composed map in up to `max_rounds` rounds.
+struct ChartMap {
+  Chart a_chart, b_chart;
+  std::vector<Chart::Location> a_in_b;
+  CrossParameterization map;  ///< without the overlay and the time
+};
+
+/// The models' original meshes, their refinements into patches, and the
+/// point location on each: shared by both candidate maps.
+struct MappedMesh {
+  const embed::PathNetwork& network;
+  const embed::RefinableMesh& mesh;
+  quad::PatchMesh patches;
+  SurfaceLocator locator;
+  MappedMesh(const embed::PathNetwork& n, const embed::RefinableMesh& m)
+      : network(n), mesh(m), patches(quad::make_patch_mesh(n)), locator(m) {}
+};
+
+ChartMap map_through_charts(const MappedMesh& a_side, const MappedMesh& b_side, int chart_iterations, int max_rounds,
+                            const MapSettings& settings) {
+  const embed::PathNetwork &a = a_side.network, &b = b_side.network;
+  const embed::RefinableMesh &a_mesh = a_side.mesh, &b_mesh = b_side.mesh;
+  const quad::PatchMesh &a_patches = a_side.patches, &b_patches = b_side.patches;
+  auto say = [&](const std::string& line) {
+    if (settings.progress) settings.progress(line);
+  };
+  const int num_faces = static_cast<int>(a.layout_mesh().n_faces());
+  // The two charts are independent: B's on a second thread.
+  auto b_future = std::async(std::launch::async, [&] {
+    return make_chart(b_patches, domain_polygons(b_patches, num_faces), chart_iterations);
+  });
+  Chart a_chart = make_chart(a_patches, domain_polygons(a_patches, num_faces), chart_iterations);
+  ChartMap m{std::move(a_chart), b_future.get(), {}, {}};
+  Chart& a_opt = m.a_chart;
+  const Chart& b_ref = m.b_chart;
+  CrossParameterization& result = m.map;
+
+  // Rounds of one Newton step each on a model of B's metric under A's
+  // triangles, read again after the step where the triangles went. First
+  // the metric held still, whose steps are long but overshoot once the
+  // triangles move across B's metric; then the metric moving with each
+  // triangle to first order, whose gradient is that of the true energy. A
+  // step whose true energy is not lower is halved back towards its start
+  // (the step's injective line search keeps that segment injective); when
+  // halving does not help, the phase ends.
+  const auto b_metric = corner_metrics(b_ref, b_patches);
+  m.a_in_b = locate_centroids(a_opt, b_ref);
+  double energy = composed_energy(a_opt, metric_under(a_opt, b_ref, b_metric, m.a_in_b, false));
+  result.energy_start = energy;
+  quad::DistortionSettings step_settings = kMapEnergy;
+  step_settings.max_iterations = 1;
+  for (const bool moving : {false, true}) {
+    while (result.rounds < max_rounds) {
+      const std::vector<Eigen::Vector2d> before = a_opt.variables();
+      a_opt.reoptimize(metric_under(a_opt, b_ref, b_metric, m.a_in_b, moving), step_settings);
+      const std::vector<Eigen::Vector2d> after = a_opt.variables();
+      double gain = 0, fraction = 1;
+      for (int halving = 0; halving < 6 && !(gain > 0); ++halving, fraction /= 2) {
+        if (halving > 0) {
+          std::vector<Eigen::Vector2d> x = before;
+          for (size_t i = 0; i < x.size(); ++i) x[i] += fraction * (after[i] - before[i]);
+          a_opt.set_variables(std::move(x));
+        }
+        std::vector<Chart::Location> moved_in_b = locate_centroids(a_opt, b_ref);
+        const double moved_energy = composed_energy(a_opt, metric_under(a_opt, b_ref, b_metric, moved_in_b, false));
+        if (moved_energy < energy) {
+          gain = energy - moved_energy;
+          energy = moved_energy;
+          m.a_in_b = std::move(moved_in_b);
+        }
+      }
+      if (!(gain > 0)) {
+        a_opt.set_variables(before);
+        break;
+      }
+      ++result.rounds;
+      if (result.rounds % 10 == 0)
+        say("map: round " + std::to_string(result.rounds) + ", energy " + std::to_string(energy));
+      if (gain < settings.relative_tolerance * energy) break;
+    }
+  }
+  result.energy_final = energy;
+  result.a_to_b = lift_vertices(a, a_mesh, a_patches, a_opt, b, b_mesh, b_side.locator, b_patches, b_ref, m.a_in_b);
+  result.b_to_a = lift_vertices(b, b_mesh, b_patches, b_ref, a, a_mesh, a_side.locator, a_patches, a_opt,
+                                locate_centroids(b_ref, a_opt));
+  result.distortion_a_to_b = measure_distortion(a_mesh, result.a_to_b, b_mesh);
+  result.distortion_b_to_a = measure_distortion(b_mesh, result.b_to_a, a_mesh);
+  return m;
+}
+
+int flipped(const CrossParameterization& m) {
+  return m.distortion_a_to_b.flipped_count + m.distortion_b_to_a.flipped_count;
+}
+
+}  // namespace
+
 CrossParameterization cross_parameterize(const embed::PathNetwork& a, const embed::RefinableMesh& a_mesh,
-                                         const embed::PathNetwork& b, const embed::RefinableMesh& b_mesh) {
+                                         const embed::PathNetwork& b, const embed::RefinableMesh& b_mesh,
+                                         const MapSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
   const auto problems = check_compatible(a, b);
   if (!problems.empty()) throw embed::InputError("cannot map the two embeddings onto each other: " + problems.front());
-  CrossParameterization result;
-  result.a_to_b = one_way(a, a_mesh, b, b_mesh);
-  result.b_to_a = one_way(b, b_mesh, a, a_mesh);
-  result.distortion_a_to_b = measure_distortion(a_mesh, result.a_to_b, b_mesh);
-  result.distortion_b_to_a = measure_distortion(b_mesh, result.b_to_a, a_mesh);
+  auto say = [&](const std::string& line) {
+    if (settings.progress) settings.progress(line);
+  };
+  const MappedMesh a_side(a, a_mesh), b_side(b, b_mesh);
+  // Two candidates, and the one with fewer flipped triangles is kept: the
+  // Tutte maps onto the polygons as they are (the paths fixed, each side by
+  // arc length), and the optimized map. The optimization lowers the
+  // distortion on every shared pair but, on some, leaves more flipped
+  // triangles where the Tutte maps had none (docs/BENCHMARKS.md); until it
+  // does not, the user gets the better of the two.
+  ChartMap plain = map_through_charts(a_side, b_side, 0, 0, settings);
+  say("map: Tutte charts, " + std::to_string(flipped(plain.map)) + " flipped triangles");
+  ChartMap kept = std::move(plain);
+  if (settings.max_rounds > 0) {
+    ChartMap optimized = map_through_charts(a_side, b_side, kChartIterations, settings.max_rounds, settings);
+    say("map: optimized, energy " + std::to_string(optimized.map.energy_start) + " -> " +
+        std::to_string(optimized.map.energy_final) + " in " + std::to_string(optimized.map.rounds) + " rounds, " +
+        std::to_string(flipped(optimized.map)) + " flipped triangles");
+    const bool better = flipped(optimized.map) < flipped(kept.map) ||
+                        (flipped(optimized.map) == flipped(kept.map) &&
+                         optimized.map.distortion_a_to_b.mean_conformal_ratio <=
+                             kept.map.distortion_a_to_b.mean_conformal_ratio);
+    if (better) {
+      kept = std::move(optimized);
+    } else {
+      kept.map.energy_start = optimized.map.energy_start;
+      kept.map.energy_final = optimized.map.energy_final;
+      kept.map.rounds = optimized.map.rounds;
+    }
+    kept.map.optimized = better;
+  }
+  CrossParameterization result = std::move(kept.map);
+  say(std::string("map: kept the ") + (result.optimized ? "optimized map" : "Tutte charts' map"));
+  if (settings.overlay) {
+    result.overlay = make_overlay(a_side.patches, kept.a_chart, b_side.patches, kept.b_chart, kept.a_in_b);
+    say("map: overlay of " + std::to_string(result.overlay.faces.size()) + " faces");
+  }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -62,22 +62,72 @@ Eigen::Vector3d round_trip(const map::CrossParameterization& m, const RefinableM
   return x;
 }
 
+/// The overlay checked against both surfaces: areas, points on the
+/// surfaces, and orientation of every face on both.
+void check_overlay(const map::Overlay& overlay, const RefinableMesh& a, const RefinableMesh& b) {
+  REQUIRE(!overlay.faces.empty());
+  REQUIRE(overlay.on_a.size() == overlay.on_b.size());
+  double area_a = 0, area_b = 0;
+  int against = 0;
+  const map::SurfaceLocator on_a(a), on_b(b);
+  for (const auto& face : overlay.faces) {
+    REQUIRE(face.size() >= 3);
+    Eigen::Vector3d na = Eigen::Vector3d::Zero(), nb = Eigen::Vector3d::Zero();
+    for (size_t i = 1; i + 1 < face.size(); ++i) {
+      na += (overlay.on_a[face[i]] - overlay.on_a[face[0]]).cross(overlay.on_a[face[i + 1]] - overlay.on_a[face[0]]);
+      nb += (overlay.on_b[face[i]] - overlay.on_b[face[0]]).cross(overlay.on_b[face[i + 1]] - overlay.on_b[face[0]]);
+    }
+    area_a += 0.5 * na.norm();
+    area_b += 0.5 * nb.norm();
+    // Each piece lies in one triangle of each surface: its normal is that
+    // triangle's, so a piece against it would be a fold.
+    const auto pa = on_a.locate(overlay.on_a[face[0]]), pb = on_b.locate(overlay.on_b[face[0]]);
+    if (na.norm() > 1e-14 && na.dot(a.face_area_normal(pa.face)) < 0) ++against;
+    if (nb.norm() > 1e-14 && nb.dot(b.face_area_normal(pb.face)) < 0) ++against;
+  }
+  REQUIRE(against == 0);
+  REQUIRE(area_a == Approx(total_area(a)).epsilon(1e-9));
+  REQUIRE(area_b == Approx(total_area(b)).epsilon(1e-9));
+  for (size_t v = 0; v < overlay.on_a.size(); ++v) {
+    REQUIRE((map::position(a, on_a.locate(overlay.on_a[v])) - overlay.on_a[v]).norm() < 1e-9);
+    REQUIRE((map::position(b, on_b.locate(overlay.on_b[v])) - overlay.on_b[v]).norm() < 1e-9);
+  }
+}
+
 }  // namespace
 
-TEST_CASE("cross_parameterize: a mesh onto itself is the identity", "[map]") {
+TEST_CASE("cross_parameterize: a mesh onto itself is close to the identity", "[map]") {
   const PolygonSoup sphere = shapes::icosphere(8);
   const PolygonSoup cube = shapes::cube_layout();
   const LayoutMesh layout = make_layout_mesh(cube);
   const auto landmarks = nearest_vertices(sphere, cube);
   const Model a = embed_model(sphere, layout, landmarks), b = embed_model(sphere, layout, landmarks);
-  const auto m = map::cross_parameterize(a.network, a.mesh, b.network, b.mesh);
-  for (int v = 0; v < a.mesh.num_vertices(); ++v) {
-    REQUIRE((map::position(b.mesh, m.a_to_b.image[v]) - a.mesh.position(v)).norm() < 1e-9);
-    REQUIRE((map::position(a.mesh, m.b_to_a.image[v]) - b.mesh.position(v)).norm() < 1e-9);
+  map::MapSettings without_optimization;
+  without_optimization.max_rounds = 0;
+  SECTION("the two charts alone: the identity") {
+    const auto m = map::cross_parameterize(a.network, a.mesh, b.network, b.mesh, without_optimization);
+    for (int v = 0; v < a.mesh.num_vertices(); ++v) {
+      REQUIRE((map::position(b.mesh, m.a_to_b.image[v]) - a.mesh.position(v)).norm() < 1e-9);
+      REQUIRE((map::position(a.mesh, m.b_to_a.image[v]) - b.mesh.position(v)).norm() < 1e-9);
+    }
+    REQUIRE(m.distortion_a_to_b.max_conformal_ratio == Approx(1).margin(1e-6));
+    REQUIRE(m.distortion_a_to_b.max_area_ratio == Approx(1).margin(1e-6));
   }
-  REQUIRE(m.distortion_a_to_b.flipped_count == 0);
-  REQUIRE(m.distortion_a_to_b.max_conformal_ratio == Approx(1).margin(1e-6));
-  REQUIRE(m.distortion_a_to_b.max_area_ratio == Approx(1).margin(1e-6));
+  SECTION("with the optimization: the exact identity is the map kept") {
+    // Both candidates are free of flips; the optimized one drifts from the
+    // identity (up to 0.0135 measured: the conformal energy barely changes as
+    // vertices slide, and B's metric is read smoothed), so the Tutte charts'
+    // identity, conformal exactly, must win.
+    const auto m = map::cross_parameterize(a.network, a.mesh, b.network, b.mesh);
+    INFO("energy " << m.energy_start << " -> " << m.energy_final << " in " << m.rounds << " rounds");
+    REQUIRE(m.energy_final <= m.energy_start);
+    REQUIRE(m.energy_start < 4.01);  // 4: a similarity everywhere
+    REQUIRE_FALSE(m.optimized);
+    for (int v = 0; v < a.mesh.num_vertices(); ++v)
+      REQUIRE((map::position(b.mesh, m.a_to_b.image[v]) - a.mesh.position(v)).norm() < 1e-9);
+    REQUIRE(m.distortion_a_to_b.flipped_count == 0);
+    REQUIRE(m.distortion_a_to_b.max_conformal_ratio == Approx(1).margin(1e-6));
+  }
 }
 
 TEST_CASE("cross_parameterize: a sphere onto its affine stretch", "[map]") {
@@ -89,7 +139,9 @@ TEST_CASE("cross_parameterize: a sphere onto its affine stretch", "[map]") {
   const LayoutMesh layout = make_layout_mesh(cube);
   const auto landmarks = nearest_vertices(sphere, cube);  // the same vertices on both
   const Model a = embed_model(sphere, layout, landmarks), b = embed_model(stretched, layout, landmarks);
-  const auto m = map::cross_parameterize(a.network, a.mesh, b.network, b.mesh);
+  map::MapSettings settings;
+  settings.overlay = true;
+  const auto m = map::cross_parameterize(a.network, a.mesh, b.network, b.mesh, settings);
 
   SECTION("bijective") {
     REQUIRE(m.distortion_a_to_b.flipped_count == 0);
@@ -98,13 +150,15 @@ TEST_CASE("cross_parameterize: a sphere onto its affine stretch", "[map]") {
     REQUIRE(image_area(a.mesh, m.a_to_b, b.mesh) == Approx(total_area(b.mesh)).epsilon(0.01));
     REQUIRE(image_area(b.mesh, m.b_to_a, a.mesh) == Approx(total_area(a.mesh)).epsilon(0.01));
   }
+  SECTION("the overlay is exact") { check_overlay(m.overlay, a.mesh, b.mesh); }
   SECTION("landmarks go to landmarks") {
     for (size_t i = 0; i < landmarks.size(); ++i)
       REQUIRE((map::position(b.mesh, m.a_to_b.image[landmarks[i]]) - b.mesh.position(landmarks[i])).norm() < 1e-12);
   }
   SECTION("close to the affine map") {
-    // Shortest and smoothed paths are not affine-invariant, so the patches
-    // differ a little; the map stays close to x -> scale * x.
+    // Shortest and smoothed paths are not affine-invariant, and the map is
+    // optimized for conformality, which the affine map x -> scale * x is
+    // not; the map stays close to it.
     double worst = 0, sum = 0;
     for (int v = 0; v < a.mesh.num_vertices(); ++v) {
       const double d = (map::position(b.mesh, m.a_to_b.image[v]) - a.mesh.position(v).cwiseProduct(scale)).norm();
@@ -113,10 +167,10 @@ TEST_CASE("cross_parameterize: a sphere onto its affine stretch", "[map]") {
     }
     const double diagonal = 2 * scale.norm();
     INFO("max " << worst / diagonal << " mean " << sum / a.mesh.num_vertices() / diagonal);
-    // Measured: max 4.7%, mean 2.3% of the diagonal (mean-value weights are
-    // not affine-invariant either).
-    REQUIRE(worst < 0.06 * diagonal);
-    REQUIRE(sum / a.mesh.num_vertices() < 0.03 * diagonal);
+    // Measured: max 7.2%, mean 3.9% of the diagonal (Tutte maps onto
+    // squares before this map optimization: 4.7% and 2.3%).
+    REQUIRE(worst < 0.09 * diagonal);
+    REQUIRE(sum / a.mesh.num_vertices() < 0.05 * diagonal);
   }
   SECTION("A -> B -> A comes back") {
     double worst = 0;
@@ -124,6 +178,34 @@ TEST_CASE("cross_parameterize: a sphere onto its affine stretch", "[map]") {
       worst = std::max(worst, (round_trip(m, a.mesh, b.mesh, v) - a.mesh.position(v)).norm());
     // Within the size of a triangle of the finer mesh (edge length ~0.1).
     REQUIRE(worst < 0.05);
+  }
+}
+
+TEST_CASE("cross_parameterize: a sphere onto a bumpy sphere, optimized and overlaid", "[map]") {
+  const PolygonSoup sphere = shapes::icosphere(10);
+  PolygonSoup bumpy = sphere;
+  for (auto& p : bumpy.points) p *= 1 + 0.25 * std::sin(3 * p.x()) * std::sin(2 * p.y() + 1) * std::cos(3 * p.z());
+  const PolygonSoup tetrahedron = shapes::tetrahedron_layout();
+  const LayoutMesh layout = make_layout_mesh(tetrahedron);
+  const auto landmarks = nearest_vertices(sphere, tetrahedron);
+  const Model a = embed_model(sphere, layout, landmarks), b = embed_model(bumpy, layout, landmarks);
+  map::MapSettings settings;
+  settings.overlay = true;
+  const auto m = map::cross_parameterize(a.network, a.mesh, b.network, b.mesh, settings);
+  REQUIRE(m.distortion_a_to_b.flipped_count == 0);
+  REQUIRE(m.distortion_b_to_a.flipped_count == 0);
+  // The optimization never ends above its start, and here it has work to do.
+  REQUIRE(m.energy_final <= m.energy_start);
+  REQUIRE(m.rounds >= 1);
+  REQUIRE(m.energy_final < m.energy_start);
+  check_overlay(m.overlay, a.mesh, b.mesh);
+  // Landmarks are overlay vertices on both surfaces at once.
+  for (int l : landmarks) {
+    bool found = false;
+    for (size_t v = 0; v < m.overlay.on_a.size() && !found; ++v)
+      found = (m.overlay.on_a[v] - a.mesh.position(l)).norm() < 1e-9 &&
+              (m.overlay.on_b[v] - b.mesh.position(l)).norm() < 1e-9;
+    REQUIRE(found);
   }
 }
 

@@ -1,14 +1,24 @@
 #pragma once
 // libmap: patchwise compatible inter-surface maps from two embeddings of one
-// layout (paper Sec. 5.4). Every patch of A and its partner on B are mapped
-// onto the same convex polygon (libquad's patch maps: mean-value Tutte,
-// boundary by arc length per layout edge, certified injective); a point of A
-// goes to the point of B with the same polygon coordinates. Points on a
-// layout edge go to the point at the same arc-length fraction of the partner
-// path, and landmarks to landmarks, so the map is continuous across patches.
+// layout (paper Sec. 5.4; the optimization after Schmidt et al. 2019,
+// "Distortion-Minimizing Injective Maps Between Surfaces").
+//
+// The common domain: every layout face of degree n is a regular n-gon of unit
+// side, glued to its neighbours along the sides. Both models get a seamless
+// parametrization onto it (libquad: landmarks pinned at the polygon corners,
+// the embedded paths free to move across the surface, no triangle ever
+// inverting), and a point of A goes to the point of B with the same domain
+// coordinates. Then A's chart is optimized for the distortion of the
+// composed map A -> B itself, measured through B's chart, with both charts
+// kept injective; the map is therefore a bijection between the surfaces as
+// long as the charts are, and landmarks map exactly onto landmarks. Of that
+// map and the one through the two charts' Tutte starts (each patch onto its
+// polygon, sides by arc length), the one with fewer flipped triangles is
+// kept.
 #include "embed/path_network.hpp"
 
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -58,11 +68,41 @@ struct Distortion {
   double max_symmetric_dirichlet = 0, mean_symmetric_dirichlet = 0;
 };
 
+/// The common refinement of A's and B's triangles in the domain: every face
+/// is a convex piece of one triangle of A and one of B, and the map sends
+/// each piece's points on A affinely onto its points on B. It is a bijection
+/// by construction, exact up to round-off: no piece can flip.
+struct Overlay {
+  std::vector<Eigen::Vector3d> on_a, on_b;  ///< per vertex, its point on A and on B
+  std::vector<std::vector<int>> faces;      ///< convex polygons, counter-clockwise on both surfaces
+};
+
+struct MapSettings {
+  /// Most rounds (one Newton step each) of optimizing A's chart for the
+  /// composed map; 0: only the Tutte charts' map.
+  int max_rounds = 200;
+  /// Stop when a round lowers the energy by less than this fraction.
+  double relative_tolerance = 1e-4;
+  /// Whether to build the overlay (CrossParameterization::overlay).
+  bool overlay = false;
+  /// Called with a line of progress (for stderr).
+  std::function<void(const std::string&)> progress;
+};
+
 struct CrossParameterization {
   VertexMap a_to_b;  ///< per original vertex of A, a point on the original B
   VertexMap b_to_a;
   Distortion distortion_a_to_b;  ///< per original face of A
   Distortion distortion_b_to_a;
+  /// Conformal energy (MIPS; 4 = conformal) of the optimized composed map,
+  /// per area of A, measured on the charts' triangles, before and after the
+  /// optimization.
+  double energy_start = 0, energy_final = 0;
+  int rounds = 0;  ///< rounds of the optimization that lowered the energy
+  /// Whether the optimized map was kept; else the Tutte charts' map had
+  /// fewer flipped triangles (the energies are still the optimization's).
+  bool optimized = false;
+  Overlay overlay;  ///< empty unless MapSettings::overlay
   double seconds = 0;
 };
 
@@ -70,8 +110,10 @@ struct CrossParameterization {
 /// their vertices keep their indices in the networks' refined meshes) onto
 /// each other through their embeddings of one layout.
 /// @throw embed::InputError if check_compatible finds a problem.
+/// @throw std::runtime_error if a patch cannot be mapped injectively (naming the layout face).
 CrossParameterization cross_parameterize(const embed::PathNetwork& a, const embed::RefinableMesh& a_mesh,
-                                         const embed::PathNetwork& b, const embed::RefinableMesh& b_mesh);
+                                         const embed::PathNetwork& b, const embed::RefinableMesh& b_mesh,
+                                         const MapSettings& settings = {});
 
 /// Position of a surface point.
 Eigen::Vector3d position(const embed::RefinableMesh& mesh, const SurfacePoint& p);
