@@ -6,8 +6,9 @@
 //             cases finished over time
 //   quad      embedding (--embed-algo), smoothing, quad mesh and its quality,
 //             with and without smoothing, one row each
-//   map       model pairs with a common layout: embedding both, smoothing,
-//             the cross-parameterization, its flips and distortion
+//   map       model pairs with a common layout (synthetic, yang2020, a
+//             make-collection copy): embedding both, smoothing, the
+//             cross-parameterization, its flips and distortion both ways
 // Not a test: numbers go to docs/BENCHMARKS.md. The suite is in suite.cpp,
 // the modes in modes.cpp.
 #include "modes.hpp"
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
   app.add_option("--data", data, "folder of the shared test data")->default_val("../shared/data");
   app.add_option("--filter", filter, "run only cases whose name contains this text");
   app.add_option("--algos", algo_names, "greedy mode: algorithms to run")->default_str("greedy praun kraevoy schreiner");
-  app.add_option("--time-limit", bnb.time_limit_s, "bnb/ablation: seconds per run")->default_val(60);
+  app.add_option("--time-limit", bnb.time_limit_s, "bnb/ablation: seconds per run (quad, map with --embed-algo bnb: per model)")->default_val(60);
   app.add_option("--node-limit", bnb.node_limit, "bnb/ablation: states expanded per run (for comparisons that must not depend on the machine's speed)");
   app.add_option("--threads", bnb.threads, "bnb/ablation: worker threads (0 = all)")->default_val(1);
   app.add_option("--gap", bnb.gap, "bnb/ablation: relative optimality gap")->default_val(0.01);
@@ -63,7 +64,7 @@ int main(int argc, char** argv) {
   if (mode == "greedy") bench::run_greedy(cases, algo_names);
   else if (mode == "bnb") bench::run_bnb(cases, bnb);
   else if (mode == "quad") bench::run_quad(cases, embed_algo, bnb.time_limit_s);
-  else if (mode == "map") bench::run_map(data, filter, embed_algo);
+  else if (mode == "map") bench::run_map(data, filter, embed_algo, bnb.time_limit_s);
   else bench::run_ablation(cases, bnb, plot);
   return 0;
 }

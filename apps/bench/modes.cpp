@@ -105,44 +105,73 @@ void run_quad(const std::vector<Case>& cases, const std::string& algo_name, doub
   }
 }
 
-void run_map(const std::string& data, const std::string& filter, const std::string& algo_name) {
-  const std::string synth = data + "/synthetic/";
-  struct Pair {
-    std::string a, b, layout;
-  };
-  const std::vector<Pair> pairs = {{"sphere_f5120_fps_s1", "ellipsoid_f8000_random_s2", "cube"},
-                                   {"sphere_f5120_fps_s1", "bumpy_f5120_canonical_s0", "icosahedron"},
-                                   {"bumpy_f20480_fps_s3", "dumbbell_f20480_fps_s4", "octahedron"},
-                                   {"ellipsoid_f2000_canonical_s0", "dumbbell_f5120_canonical_s0", "cube"}};
-  std::printf("%-58s %8s %8s %7s %7s %9s %9s %9s %9s\n", "pair", "embed_s", "map_s", "flip_ab", "flip_ba",
-              "mean_conf", "max_conf", "mean_area", "mean_SD");
-  for (const auto& p : pairs) {
-    const std::string name = p.a + " -> " + p.b + " (" + p.layout + ")";
-    if (!filter.empty() && name.find(filter) == std::string::npos) continue;
-    if (!std::filesystem::exists(synth + p.a)) continue;
-    auto load = [&](const std::string& shape) {
-      return from_files(synth + shape + "/target.obj", synth + shape + "/layout_" + p.layout + ".obj",
-                        synth + shape + "/landmarks_" + p.layout + ".vts", false);
-    };
-    const embed::Problem pa = load(p.a), pb = load(p.b);
+void run_map(const std::string& data, const std::string& filter, const std::string& algo_name, double time_limit_s) {
+  std::printf("%-66s %8s %8s %7s %7s %9s %9s %9s %9s %9s %9s %9s\n", "pair", "embed_s", "map_s", "flip_ab", "flip_ba",
+              "mean_c_ab", "max_c_ab", "mean_c_ba", "max_c_ba", "mean_area", "mean_SD", "kept");
+  for (const MapPair& p : map_pairs(data)) {
+    if (!filter.empty() && p.name.find(filter) == std::string::npos) continue;
+    const auto missing = std::find_if(p.files.begin(), p.files.end(),
+                                      [](const std::string& f) { return !std::filesystem::exists(f); });
+    if (missing != p.files.end()) {
+      std::printf("%-66s skipped: %s not found\n", p.name.c_str(), missing->c_str());
+      continue;
+    }
+    std::pair<embed::Problem, embed::Problem> problems;
+    try {
+      problems = p.load();
+    } catch (const std::exception& e) {
+      std::printf("%-66s skipped: %s\n", p.name.c_str(), e.what());
+      continue;
+    }
+    const embed::Problem &pa = problems.first, &pb = problems.second;
+    // crossparam refuses such a pair: the map would be a mirror image.
+    if (pa.layout_flipped != pb.layout_flipped) {
+      std::printf("%-66s skipped: the layout faces along one model and against the other\n", p.name.c_str());
+      continue;
+    }
     embed::EmbedSettings settings;
     settings.algorithm = *embed::parse_algorithm(algo_name);
     settings.branch_and_bound.threads = 1;
+    settings.branch_and_bound.time_limit_s = time_limit_s;
     const auto t0 = std::chrono::steady_clock::now();
     embed::Embedding ea(pa.layout, pa.target, pa.landmarks), eb(pb.layout, pb.target, pb.landmarks);
     if (!embed::run_embedding(ea, settings).complete || !embed::run_embedding(eb, settings).complete) {
-      std::printf("%-58s no complete embedding\n", name.c_str());
+      std::printf("%-66s %s: no complete embedding\n", p.name.c_str(), algo_name.c_str());
       continue;
     }
     embed::PathNetwork na = embed::make_path_network(ea), nb = embed::make_path_network(eb);
     quad::smooth_paths(na);
     quad::smooth_paths(nb);
     const double embed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const map::CrossParameterization m = map::cross_parameterize(na, pa.target, nb, pb.target);
-    const auto& d = m.distortion_a_to_b;
-    std::printf("%-58s %8.2f %8.3f %7d %7d %9.3f %9.2f %9.3f %9.3f\n", name.c_str(), embed_s, m.seconds,
-                d.flipped_count, m.distortion_b_to_a.flipped_count, d.mean_conformal_ratio, d.max_conformal_ratio,
-                d.mean_area_ratio, d.mean_symmetric_dirichlet);
+    map::CrossParameterization m;
+    try {
+      m = map::cross_parameterize(na, pa.target, nb, pb.target);
+    } catch (const std::exception& e) {
+      std::printf("%-66s map failed: %s\n", p.name.c_str(), e.what());
+      continue;
+    }
+    const auto &ab = m.distortion_a_to_b, &ba = m.distortion_b_to_a;
+    std::printf("%-66s %8.2f %8.3f %7d %7d %9.3f %9.2f %9.3f %9.2f %9.3f %9.3f %9s\n", p.name.c_str(), embed_s,
+                m.seconds, ab.flipped_count, ba.flipped_count, ab.mean_conformal_ratio, ab.max_conformal_ratio,
+                ba.mean_conformal_ratio, ba.max_conformal_ratio, ab.mean_area_ratio, ab.mean_symmetric_dirichlet,
+                m.optimized ? "optimized" : "tutte");
+    if (p.same_vertices) {
+      // B is A moved vertex for vertex, so the true image of A's vertex v is B's vertex v.
+      Eigen::Vector3d lo = pb.target.position(0), hi = lo;
+      for (int v = 0; v < pb.target.num_vertices(); ++v) {
+        lo = lo.cwiseMin(pb.target.position(v));
+        hi = hi.cwiseMax(pb.target.position(v));
+      }
+      double sum = 0, worst = 0;
+      for (int v = 0; v < pa.target.num_vertices(); ++v) {
+        const double e = (map::position(pb.target, m.a_to_b.image[v]) - pb.target.position(v)).norm();
+        sum += e;
+        worst = std::max(worst, e);
+      }
+      const double diagonal = (hi - lo).norm();
+      std::printf("%-66s A -> B against the true map: mean %.2f%%, max %.2f%% of B's bounding-box diagonal\n", "",
+                  100 * sum / pa.target.num_vertices() / diagonal, 100 * worst / diagonal);
+    }
     std::fflush(stdout);
   }
 }

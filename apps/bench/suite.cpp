@@ -1,8 +1,12 @@
 #include "suite.hpp"
 
+#include "embed/landmarks.hpp"
+#include "embed/layout_decimation.hpp"
 #include "embed/shapes.hpp"
 
+#include <array>
 #include <filesystem>
+#include <utility>
 
 namespace bench {
 
@@ -61,6 +65,69 @@ std::vector<Case> suite(const std::string& data) {
       file_case(std::string(s) + "-" + l, synth + s + "/target.obj", synth + s + "/layout_" + l + ".obj",
                 synth + s + "/landmarks_" + l + ".vts", false);
   return cases;
+}
+
+namespace {
+
+/// Both models' problems with the layout make-layout makes from A and its
+/// landmarks (the landmark files are read as crossparam reads them).
+std::pair<embed::Problem, embed::Problem> with_decimated_layout(embed::PolygonSoup a, const std::string& landmarks_a,
+                                                                embed::PolygonSoup b, const std::string& landmarks_b) {
+  embed::check_decimation_input(a);
+  const std::vector<int> ids = embed::read_landmarks(landmarks_a, embed::RefinableMesh(a));
+  const embed::PolygonSoup layout = embed::decimate_to_landmarks(a, ids).layout;
+  embed::ProblemOptions options;
+  options.landmarks_path = landmarks_a;
+  embed::Problem pa = embed::make_problem(std::move(a), layout, options);
+  options.landmarks_path = landmarks_b;
+  embed::Problem pb = embed::make_problem(std::move(b), layout, options);
+  return {std::move(pa), std::move(pb)};
+}
+
+}  // namespace
+
+std::vector<MapPair> map_pairs(const std::string& data) {
+  std::vector<MapPair> pairs;
+  const std::string synth = data + "/synthetic/";
+  const std::vector<std::array<const char*, 3>> synthetic = {
+      {"sphere_f5120_fps_s1", "ellipsoid_f8000_random_s2", "cube"},
+      {"sphere_f5120_fps_s1", "bumpy_f5120_canonical_s0", "icosahedron"},
+      {"bumpy_f20480_fps_s3", "dumbbell_f20480_fps_s4", "octahedron"},
+      {"ellipsoid_f2000_canonical_s0", "dumbbell_f5120_canonical_s0", "cube"}};
+  for (const auto& [a, b, layout] : synthetic) {
+    auto files = [&, layout = std::string(layout)](const std::string& shape) {
+      return std::array<std::string, 3>{synth + shape + "/target.obj", synth + shape + "/layout_" + layout + ".obj",
+                                        synth + shape + "/landmarks_" + layout + ".vts"};
+    };
+    const auto fa = files(a), fb = files(b);
+    pairs.push_back({std::string(a) + " -> " + b + " (" + layout + ")",
+                     {fa[0], fa[1], fa[2], fb[0], fb[1], fb[2]},
+                     [=] {
+                       return std::pair{from_files(fa[0], fa[1], fa[2], false), from_files(fb[0], fb[1], fb[2], false)};
+                     }});
+  }
+  const std::string yang = data + "/github-patr-schm-surface-maps/data/meshes/yang2020/";
+  for (const auto& [folder, name] : {std::pair{"cat_horse", "yang2020 cat -> horse"},
+                                     std::pair{"rabbit12-15", "yang2020 rabbit12 -> rabbit15"}}) {
+    const std::string dir = yang + folder + "/";
+    const std::string a = dir + "input0.obj", b = dir + "input1.obj", la = dir + "landmarks0.txt",
+                      lb = dir + "landmarks1.txt";
+    pairs.push_back({std::string(name) + " (make-layout)", {a, b, la, lb}, [=] {
+                       return with_decimated_layout(embed::read_polygon_soup(a), la, embed::read_polygon_soup(b), lb);
+                     }});
+  }
+  const std::string spot = data + "/github-patr-schm-surface-maps/data/meshes/spot/";
+  const std::string mesh = spot + "spot.obj", landmarks = spot + "spot_shrec07.pinned";
+  MapPair deformed{"spot -> spot_1 (make-collection, make-layout)", {mesh, landmarks}, [=] {
+                     // make-collection's copy k is smooth_deformation(mesh, seed + k); seed 1, k = 1.
+                     const embed::PolygonSoup a = embed::read_polygon_soup(mesh);
+                     embed::PolygonSoup b = embed::shapes::smooth_deformation(a, 2, 1.0);
+                     b.source = "spot_1 (make-collection)";
+                     return with_decimated_layout(a, landmarks, std::move(b), landmarks);
+                   }};
+  deformed.same_vertices = true;
+  pairs.push_back(std::move(deformed));
+  return pairs;
 }
 
 }  // namespace bench

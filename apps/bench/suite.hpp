@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace bench {
@@ -26,5 +27,21 @@ embed::Problem sphere_cube(int frequency, std::uint64_t seed);
 
 /// Every case, in the order the tables list them; `data` is the shared data folder.
 std::vector<Case> suite(const std::string& data);
+
+/// Two models with one layout, for the map mode.
+struct MapPair {
+  std::string name;
+  std::vector<std::string> files;  ///< all must exist, else the pair is skipped
+  /// A and B, their layouts with the same faces (checked by crossparam's rules).
+  std::function<std::pair<embed::Problem, embed::Problem>()> load;
+  /// B is A deformed, vertex for vertex: the true map is known.
+  bool same_vertices = false;
+};
+
+/// The map mode's pairs: synthetic shapes with their layout files; the
+/// yang2020 cat/horse and rabbits with a layout made from A's landmarks as
+/// make-layout makes it; a model and its deformed copy as make-collection
+/// makes them (copy 1 of seed 1), with make-layout's layout of copy 0.
+std::vector<MapPair> map_pairs(const std::string& data);
 
 }  // namespace bench

@@ -1,7 +1,7 @@
 // crossparam: one layout embedded into two models gives a patchwise
 // compatible bijection between them (paper Sec. 5.4); writes the map, each
-// model re-meshed with the other's connectivity, distortion, and with
-// --preview a checkerboard transferred from A to B.
+// model re-meshed with the other's connectivity, distortion (numbers, and a
+// heat map), and with --preview a checkerboard transferred from A to B.
 // The pipeline: parse, load and embed both models, map, write.
 #include "io/atomic_output.hpp"
 #include "io/embedding_cli.hpp"
@@ -19,6 +19,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -28,11 +29,16 @@ enum ExitCode { kOk = 0, kUsage = 1, kInvalidInput = 2, kInternal = 4 };
 
 const char* kDescription = R"(Map two models onto each other through one layout.
 
-The layout is embedded into A and into B (same algorithm), the paths are
-smoothed, and every patch of A and its partner on B are mapped onto the same
-polygon; a point of A goes to the point of B with the same polygon
-coordinates. Landmarks map to landmarks, points on a layout edge to the same
-arc-length fraction of the partner path. Layout vertex i sits on line i of
+The layout is embedded into A and into B (same algorithm) and the paths are
+smoothed. Both models are then parametrized onto one domain, every layout
+face a regular polygon of unit side glued to its neighbours, with the
+landmarks at the polygon corners and the paths free to move; a point of A
+goes to the point of B with the same domain coordinates. A's chart is then
+optimized for the conformal distortion of the map A -> B itself, no
+triangle of either chart ever inverting; of that map and the one through
+the plain Tutte charts, the one with fewer flipped triangles is kept
+(report.json: optimization.kept). Progress goes to stderr. Landmarks map
+exactly onto landmarks. Layout vertex i sits on line i of
 --landmarks-a / --landmarks-b, or on the nearest vertex of the layout's own
 vertex positions (--layout for A, --layout-b for B: a layout with the same
 faces but positions on B).
@@ -41,12 +47,22 @@ Outputs in --out DIR (atomically):
   map.txt             both directions, per vertex: face and barycentric coordinates (reloadable)
   a_as_b.obj          B's connectivity on A's surface (B's vertices mapped to A)
   b_as_a.obj          A's connectivity on B's surface
+  overlay.obj         the exact map: the common refinement of both meshes (convex pieces
+                      of one triangle of A and one of B), its vertices on A
+  overlay_on_b.obj    the same faces with their vertices on B (vertex i of one is vertex i of the other)
   a_distortion.vtp    A with cell data area_ratio, conformal_ratio, symmetric_dirichlet, flipped (map A -> B)
   b_distortion.vtp    the same for B -> A
   paths_a.vtp, paths_b.vtp   the embedded layout on each model
   report.json         flipped_triangles, distortion figures, embedding costs, time
+  distortion.png      heat map (needs an X display): A coloured by its A -> B conformal
+                      ratio s1/s2, B by its B -> A one, side by side and seen from the
+                      same side; log scale from 1 (conformal, pale yellow) to
+                      --distortion-max (10, dark red) and above; flipped triangles
+                      magenta, counted in the titles
   with --preview: a_textured.glb, b_textured.glb (a checkerboard projected on A,
   carried to B by the map) and preview.png (side by side; needs an X display)
+Both PNGs show A upright (--up, or A's principal axis nearest the file's +Y)
+and B turned to match A through the map, so both are seen from the same side.
 
 Both models, both landmark files and the layout are read and checked before
 any embedding starts. --out must be new, empty or written by crossparam
@@ -93,10 +109,26 @@ int main(int argc, char** argv) {
   app.add_option("--threads", settings.branch_and_bound.threads, "bnb: worker threads, 0 = all")
       ->check(CLI::Range(0, 256));
   app.add_flag("--no-smooth", no_smooth, "map through the shortest paths (default: smooth them first)");
+  double distortion_max = 10;
+  app.add_option("--distortion-max", distortion_max,
+                 "distortion.png: conformal ratio at the top of the colour scale (and above)")
+      ->default_val(10);
   app.add_flag("--preview", preview, "texture-transfer preview: a checkerboard from A carried to B");
   apps::add_output_options(app, out_dir, force, "crossparam");
   app.add_flag("-q,--quiet", quiet, "print nothing but warnings and errors");
+  std::vector<double> up;
+  app.add_option("--up", up, "up direction of A in the PNGs, X,Y,Z (default: from A's principal axes; B follows A)")
+      ->delimiter(',')
+      ->expected(3);
   if (const auto exit_code = apps::parse_command_line(app, argc, argv)) return *exit_code;
+  // Checked here, not by CLI11, whose range check lets NaN through and
+  // prints its bounds in full.
+  if (!(std::isfinite(distortion_max) && distortion_max > 1)) {
+    std::cerr << "error: --distortion-max must be a finite number above 1, got " << distortion_max << '\n';
+    return kUsage;
+  }
+  std::optional<Eigen::Vector3d> up_vector;
+  if (!apps::read_up_direction(up, up_vector)) return kInvalidInput;
   settings.algorithm = *embed::parse_algorithm(algo);
   settings.branch_and_bound.stop = &interrupted;
   auto say = [&](const std::string& what) {
@@ -140,8 +172,11 @@ int main(int argc, char** argv) {
     // Mapping has no partial result to keep.
     io::abort_on_interrupt();
     const bool was_interrupted = a.embedded.interrupted || b.embedded.interrupted;
+    map::MapSettings map_settings;
+    map_settings.overlay = true;
+    map_settings.progress = [&](const std::string& line) { say(line); };
     const map::CrossParameterization m =
-        map::cross_parameterize(a.network, a.problem.target, b.network, b.problem.target);
+        map::cross_parameterize(a.network, a.problem.target, b.network, b.problem.target, map_settings);
     say("mapped, " + std::to_string(m.distortion_a_to_b.flipped_count + m.distortion_b_to_a.flipped_count) +
         " flipped triangles");
 
@@ -150,15 +185,24 @@ int main(int argc, char** argv) {
     map::write_map(out->file("map.txt").string(), m, ma.num_faces(), mb.num_faces());
     io::write_obj(out->file("a_as_b.obj").string(), io::remeshed_surface(ma, mb, m.b_to_a));
     io::write_obj(out->file("b_as_a.obj").string(), io::remeshed_surface(mb, ma, m.a_to_b));
+    io::write_obj(out->file("overlay.obj").string(), io::PolygonSurface{m.overlay.on_a, m.overlay.faces, {}, {}});
+    io::write_obj(out->file("overlay_on_b.obj").string(), io::PolygonSurface{m.overlay.on_b, m.overlay.faces, {}, {}});
     io::write_vtp(out->file("a_distortion.vtp").string(), io::distortion_surface(ma, m.distortion_a_to_b));
     io::write_vtp(out->file("b_distortion.vtp").string(), io::distortion_surface(mb, m.distortion_b_to_a));
     io::write_vtp(out->file("paths_a.vtp").string(), io::path_polylines(a.network), "layout_edge");
     io::write_vtp(out->file("paths_b.vtp").string(), io::path_polylines(b.network), "layout_edge");
+    io::DistortionImageOptions picture;
+    picture.name_a = std::filesystem::path(a.target_path).filename().string();
+    picture.name_b = std::filesystem::path(b.target_path).filename().string();
+    picture.scale.max_ratio = distortion_max;
+    picture.up = up_vector;
+    const bool rendered_distortion = io::write_distortion_image(*out, ma, mb, m, picture);
     const bool rendered =
         preview && io::write_texture_preview(*out, ma, mb, m, std::filesystem::path(a.target_path).filename().string(),
-                                             std::filesystem::path(b.target_path).filename().string());
+                                             std::filesystem::path(b.target_path).filename().string(), up_vector);
 
     apps::Json report = apps::crossparam_report(m, a, b, algo, preview, rendered);
+    report["rendered_distortion_png"] = rendered_distortion;
     report["interrupted"] = was_interrupted;
     report["total_s"] = apps::seconds_since(t_start);
     apps::write_json(out->file("report.json"), report);

@@ -22,6 +22,8 @@ add_library(app_io
   view.cpp
   quad_export.cpp
   map_export.cpp
+  distortion_colors.cpp
+  distortion_image.cpp
   report.cpp
 )
 target_include_directories(app_io PUBLIC ${PROJECT_SOURCE_DIR}/apps)

@@ -198,6 +198,32 @@ void check_render_options(const std::string& prefix, const RenderOptions& option
   if (!is_unit_color(options.background)) {
     throw std::invalid_argument(prefix + "background colour components must be in [0, 1]");
   }
+  for (std::size_t i = 0; i < options.views.size(); ++i) {
+    const View& v = options.views[i];
+    const bool unit = v.direction.allFinite() && v.up.allFinite() && std::abs(v.direction.norm() - 1) < 1e-6 &&
+                      std::abs(v.up.norm() - 1) < 1e-6 && std::abs(v.direction.dot(v.up)) < 1e-6;
+    if (!unit) {
+      throw std::invalid_argument(prefix + "view " + std::to_string(i) + " (direction " +
+                                  format_point(v.direction) + ", up " + format_point(v.up) +
+                                  ") is not a pair of orthogonal unit vectors");
+    }
+  }
+  if (const auto& bar = options.color_bar) {
+    if (bar->ramp.empty()) throw std::invalid_argument(prefix + "colour bar without colours");
+    const bool colors_ok = std::all_of(bar->ramp.begin(), bar->ramp.end(), is_unit_color) &&
+                           std::all_of(bar->swatches.begin(), bar->swatches.end(),
+                                       [](const auto& s) { return is_unit_color(s.first); });
+    if (!colors_ok) throw std::invalid_argument(prefix + "colour bar: colour components must be in [0, 1]");
+    for (const auto& [at, label] : bar->ticks) {
+      if (!(at >= 0.0 && at <= 1.0)) {
+        std::ostringstream position;
+        position.imbue(std::locale::classic());
+        position << at;
+        throw std::invalid_argument(prefix + "colour bar: tick '" + label + "' at " + position.str() +
+                                    " is not in [0, 1]");
+      }
+    }
+  }
 }
 
 }  // namespace io::checks

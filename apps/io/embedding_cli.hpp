@@ -8,6 +8,7 @@
 #include "embed/run.hpp"
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Core>
 
 #include <unistd.h>
 
@@ -166,6 +167,16 @@ private:
 constexpr const char* kWrittenByFile = ".written-by";
 
 /// --out (required: results land only where asked) and --force.
+/// The --up option's value (empty: not given) as a direction; false, with
+/// the error printed, if it is not a finite non-zero vector.
+inline bool read_up_direction(const std::vector<double>& up, std::optional<Eigen::Vector3d>& direction) {
+  if (up.empty()) return true;
+  direction = Eigen::Vector3d(up[0], up[1], up[2]);
+  if (direction->allFinite() && direction->norm() > 0) return true;
+  std::cerr << "error: --up must be a finite non-zero vector X,Y,Z\n";
+  return false;
+}
+
 inline void add_output_options(CLI::App& app, std::string& out_dir, bool& force, const std::string& tool) {
   app.add_option("--out", out_dir,
                  "output directory: new, empty, or written by " + tool + " before (then replaced whole)")

@@ -46,9 +46,20 @@ PolygonSurface distortion_surface(const embed::RefinableMesh& mesh, const map::D
   return s;
 }
 
+bool write_distortion_image(const AtomicOutputDir& out, const embed::RefinableMesh& a, const embed::RefinableMesh& b,
+                            const map::CrossParameterization& m, const DistortionImageOptions& options) {
+  if (!display_available()) {
+    std::cerr << "notice: no X display, distortion.png not rendered (run under xvfb-run -a for it)\n";
+    return false;
+  }
+  render_distortion_png(out.file("distortion.png").string(), a, m.distortion_a_to_b, b, m.distortion_b_to_a,
+                        m.a_to_b, options);
+  return true;
+}
 
 bool write_texture_preview(const AtomicOutputDir& out, const embed::RefinableMesh& a, const embed::RefinableMesh& b,
-                           const map::CrossParameterization& m, const std::string& name_a, const std::string& name_b) {
+                           const map::CrossParameterization& m, const std::string& name_a, const std::string& name_b,
+                           const std::optional<Eigen::Vector3d>& up) {
   const std::vector<Eigen::Vector2d> uv_a = map::planar_texcoords(a);
   const auto ta = textured_surface(a, uv_a);
   const auto tb = textured_surface(b, map::transfer_texcoords(m.b_to_a, a, uv_a));
@@ -63,6 +74,10 @@ bool write_texture_preview(const AtomicOutputDir& out, const embed::RefinableMes
   options.width = 1600;
   options.height = 800;
   options.titles = {"A: " + name_a, "B: " + name_b};
+  std::vector<Eigen::Vector3d> images;
+  for (const auto& p : m.a_to_b.image) images.push_back(map::position(b, p));
+  const View view_a = default_view(ta.points, {}, up);
+  options.views = {view_a, matched_view(images, ta.points, view_a)};
   render_textured_png(out.file("preview.png").string(), {ta, tb}, checker, options);
   return true;
 }

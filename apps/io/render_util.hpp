@@ -30,6 +30,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace io::render_util {
 
@@ -64,10 +65,14 @@ private:
 using writer_util::ErrorMessages;
 
 /// Points the renderer's camera along view.direction, with view.up up in
-/// the image, at everything the renderer shows. For a renderer that is one
-/// viewport of a window, add it to the window (with its size set) first, so
-/// that the viewport's aspect ratio is known.
-inline void aim_camera(vtkRenderer* renderer, const View& view) {
+/// the image, at everything the renderer shows (zoomed by a fixed 1.2 when
+/// `points` is empty), or framing `points`: their projection fills the
+/// viewport but for a margin, below `top` (in view coordinates, -1 bottom to
+/// 1 top; less than 1 leaves room for a title). For a renderer that is one viewport of a
+/// window, add it to the window (with its size set) first, so that the
+/// viewport's aspect ratio is known.
+inline void aim_camera(vtkRenderer* renderer, const View& view, const std::vector<Eigen::Vector3d>& points = {},
+                       double top = 1.0) {
   // ResetCamera keeps the direction and moves the camera back until the
   // bounds of all visible props are in view.
   vtkCamera* camera = renderer->GetActiveCamera();
@@ -76,8 +81,32 @@ inline void aim_camera(vtkRenderer* renderer, const View& view) {
   camera->SetViewUp(view.up.x(), view.up.y(), view.up.z());
   camera->OrthogonalizeViewUp();
   renderer->ResetCamera();
-  // ResetCamera fits the bounding sphere, which a shape fills only partly.
-  camera->Zoom(1.2);
+  // ResetCamera fits the bounding sphere, which a long shape seen along its
+  // length fills only partly, and seen broadside overfills once zoomed by a
+  // fixed factor: the projected points decide instead.
+  double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+  for (const auto& p : points) {
+    renderer->SetWorldPoint(p.x(), p.y(), p.z(), 1.0);
+    renderer->WorldToView();
+    const double* v = renderer->GetViewPoint();
+    for (int k = 0; k < 2; ++k) {
+      lo[k] = std::min(lo[k], v[k]);
+      hi[k] = std::max(hi[k], v[k]);
+    }
+  }
+  if (!(hi[0] > lo[0]) || !(hi[1] > lo[1])) {
+    camera->Zoom(1.2);  // no points, or a line seen end-on
+    return;
+  }
+  constexpr double margin = 0.06;
+  const double target_lo[2] = {-1.0 + margin, -1.0 + margin}, target_hi[2] = {1.0 - margin, top - margin};
+  const double zoom = std::min((target_hi[0] - target_lo[0]) / (hi[0] - lo[0]),
+                               (target_hi[1] - target_lo[1]) / (hi[1] - lo[1]));
+  camera->Zoom(zoom);
+  // Zoom scales view coordinates about the centre; the window centre then
+  // moves the points' box to the middle of the target box.
+  camera->SetWindowCenter(zoom * 0.5 * (lo[0] + hi[0]) - 0.5 * (target_lo[0] + target_hi[0]),
+                          zoom * 0.5 * (lo[1] + hi[1]) - 0.5 * (target_lo[1] + target_hi[1]));
 }
 
 /// An offscreen render window on a display from XConnection. Failures throw

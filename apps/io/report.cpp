@@ -273,6 +273,11 @@ Json crossparam_report(const map::CrossParameterization& m, const MappedModel& a
                  {"flipped_triangles", m.distortion_a_to_b.flipped_count + m.distortion_b_to_a.flipped_count},
                  {"a_to_b", distortion_json(m.distortion_a_to_b)},
                  {"b_to_a", distortion_json(m.distortion_b_to_a)},
+                 {"optimization",
+                  {{"energy_start", m.energy_start},
+                   {"energy_final", m.energy_final},
+                   {"rounds", m.rounds},
+                   {"kept", m.optimized ? "optimized" : "tutte"}}},
                  {"map_s", m.seconds}};
   report["a"] = mapped_model_json(a, algorithm);
   report["b"] = mapped_model_json(b, algorithm);

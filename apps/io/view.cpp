@@ -3,9 +3,12 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace io {
 
@@ -57,6 +60,33 @@ View default_view(const std::vector<Eigen::Vector3d>& points, const std::optiona
   }
   u = (u - u.dot(d) * d).normalized();
   return {d, u};
+}
+
+View matched_view(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& partner,
+                  const View& view) {
+  if (points.size() != partner.size()) {
+    throw std::invalid_argument("matched_view: " + std::to_string(points.size()) + " points but " +
+                                std::to_string(partner.size()) + " partners (need one each)");
+  }
+  if (points.size() < 3) return view;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero(), c_partner = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    c += points[i];
+    c_partner += partner[i];
+  }
+  c /= static_cast<double>(points.size());
+  c_partner /= static_cast<double>(points.size());
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < points.size(); ++i) h += (partner[i] - c_partner) * (points[i] - c).transpose();
+  if (!h.allFinite() || !(h.norm() > 0)) return view;
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  // A rotation, never a reflection: a mirrored camera would show B from inside.
+  Eigen::Matrix3d fix = Eigen::Matrix3d::Identity();
+  fix(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  const Eigen::Matrix3d rotation = svd.matrixV() * fix * svd.matrixU().transpose();
+  const Eigen::Vector3d d = (rotation * view.direction).normalized();
+  const Eigen::Vector3d u = rotation * view.up;
+  return {d, (u - u.dot(d) * d).normalized()};
 }
 
 std::array<float, 3> quality_color(double scaled_jacobian) {

@@ -96,13 +96,7 @@ int main(int argc, char** argv) {
       ->expected(3);
   if (const auto exit_code = apps::parse_command_line(app, argc, argv)) return *exit_code;
   std::optional<Eigen::Vector3d> up_vector;
-  if (!up.empty()) {
-    up_vector = Eigen::Vector3d(up[0], up[1], up[2]);
-    if (!up_vector->allFinite() || !(up_vector->norm() > 0)) {
-      std::cerr << "error: --up must be a finite non-zero vector X,Y,Z\n";
-      return kInvalidInput;
-    }
-  }
+  if (!apps::read_up_direction(up, up_vector)) return kInvalidInput;
   if (length_opt->count() > 0 && !(quad_options.edge_length > 0 && std::isfinite(quad_options.edge_length))) {
     std::cerr << "error: --edge-length must be a positive length, got " << quad_options.edge_length << '\n';
     return kInvalidInput;

@@ -89,3 +89,29 @@ catch_discover_tests(test_jitter_cli)
 # Without its data the suite would print a table of the synthetic cases alone.
 add_test(NAME "embed-bench: a missing data folder exits with 2 naming it"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_without_data.sh $<TARGET_FILE:embed_bench>)
+
+# The map mode's pairs: one that runs, the others skipped with a line each.
+add_test(NAME "embed-bench --mode map: the make-collection pair runs, pairs without data are skipped"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_map_pairs.sh $<TARGET_FILE:embed_bench> ${LE_SHARED_DATA})
+
+# crossparam's distortion.png pixels, end to end; needs an X display.
+add_executable(test_crossparam_render test_crossparam_render.cpp)
+target_link_libraries(test_crossparam_render PRIVATE test_main embed::embed nlohmann_json::nlohmann_json ${VTK_LIBRARIES})
+target_include_directories(test_crossparam_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../embed ${CMAKE_CURRENT_SOURCE_DIR}/../io)
+target_compile_definitions(test_crossparam_render PRIVATE
+  LE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LE_SHARED_DATA="${LE_SHARED_DATA}"
+  CROSSPARAM_EXE="$<TARGET_FILE:crossparam>")
+add_dependencies(test_crossparam_render crossparam)
+if(XVFB_RUN)
+  add_test(NAME "crossparam: distortion.png shows the distortion (under xvfb)"
+           COMMAND ${XVFB_RUN} -a $<TARGET_FILE:test_crossparam_render>)
+  if(LE_SANITIZE)
+    # Mesa's driver leaks on unload; see tests/io/CMakeLists.txt.
+    set_tests_properties("crossparam: distortion.png shows the distortion (under xvfb)" PROPERTIES
+                         ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+else()
+  add_test(NAME "crossparam: distortion.png shows the distortion (under xvfb)"
+           COMMAND sh -c "echo 'xvfb-run not found: install xvfb' >&2; exit 1")
+endif()

@@ -4,6 +4,7 @@
 #include "map/surface_map.hpp"
 #include "test_util.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
@@ -67,13 +68,23 @@ TEST_CASE("crossparam: a sphere and its stretch, every output and the map file",
                      dir);
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
-  for (const char* name : {"map.txt", "a_as_b.obj", "b_as_a.obj", "a_distortion.vtp", "b_distortion.vtp",
-                           "paths_a.vtp", "paths_b.vtp", "report.json", "a_textured.glb", "b_textured.glb"})
+  for (const char* name : {"map.txt", "a_as_b.obj", "b_as_a.obj", "overlay.obj", "overlay_on_b.obj", "a_distortion.vtp",
+                           "b_distortion.vtp", "paths_a.vtp", "paths_b.vtp", "report.json", "a_textured.glb",
+                           "b_textured.glb"})
     REQUIRE(fs::file_size(fs::path(out) / name) > 0);
   REQUIRE(r.output.find("preview.png not rendered") != std::string::npos);
+  REQUIRE(r.output.find("distortion.png not rendered") != std::string::npos);
+  REQUIRE_FALSE(fs::exists(fs::path(out) / "distortion.png"));
   const auto report = read_report(out);
+  REQUIRE(report["rendered_distortion_png"] == false);
   REQUIRE(report["flipped_triangles"] == 0);
   REQUIRE(report["a_to_b"]["mean_conformal_ratio"].get<double>() >= 1.0);
+  REQUIRE(report["optimization"]["energy_final"].get<double>() <= report["optimization"]["energy_start"].get<double>());
+
+  // The overlay: the same faces on both surfaces, refining both meshes.
+  const int overlay_faces = count_faces((fs::path(out) / "overlay.obj").string());
+  REQUIRE(overlay_faces == count_faces((fs::path(out) / "overlay_on_b.obj").string()));
+  REQUIRE(overlay_faces >= static_cast<int>(std::max(p.sphere.faces.size(), p.stretched.faces.size())));
 
   // The map file loads; both meshes have the sphere's connectivity, so the
   // re-meshed OBJs have its face count.
@@ -123,9 +134,28 @@ TEST_CASE("crossparam: refusals exit with 2 and write nothing", "[apps]") {
     refused(base + " --landmarks-b " + p.landmarks + " --layout-b " + write_obj(dir.file("other.obj"), other),
             "layouts differ");
   }
+  SECTION("an up direction of the pictures that is no direction") {
+    refused(base + " --landmarks-b " + p.landmarks + " --up 0,0,0", "--up must be a finite non-zero vector");
+  }
   SECTION("genus mismatch") {
     const std::string torus = shared_data("github-odedstein-meshes/objects/torus/torus.obj");
     refused("--layout " + p.layout + " " + p.a + " " + torus + " --landmarks-a " + p.landmarks, "genus");
+  }
+}
+
+TEST_CASE("crossparam: a colour scale top that is no ratio above 1 is a usage error", "[apps]") {
+  TempDir dir;
+  const Pair p = make_pair(dir);
+  const std::string out = dir.file("out");
+  for (const char* bad : {"1", "0.5", "nan", "inf"}) {
+    const auto r = run("--layout " + p.layout + " " + p.a + " " + p.b + " --landmarks-a " + p.landmarks +
+                           " --landmarks-b " + p.landmarks + " --distortion-max " + bad + " --out " + out,
+                       dir);
+    INFO(bad << ": " << r.output);
+    CHECK(r.exit_code == 1);
+    CHECK(r.output.find("--distortion-max must be a finite number above 1") != std::string::npos);
+    CHECK(r.output.find("embedded the layout") == std::string::npos);
+    CHECK_FALSE(fs::exists(out));
   }
 }
 

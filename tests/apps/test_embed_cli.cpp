@@ -148,7 +148,11 @@ TEST_CASE("embed: a blocked greedy order exits with 3 and reports it", "[apps]")
 TEST_CASE("embed: branch-and-bound reports bounds and writes their plot", "[apps]") {
   TempDir dir;
   const std::string out = dir.file("out");
-  const auto r = run(kExample + "fish_layout.obj " + kExample + "fish.obj --time-limit 3 --threads 1 --out " + out, dir);
+  // A gap the greedy start already meets ends the search right after it: a
+  // 3 s limit did not leave a loaded machine under the sanitizers the time
+  // for the greedy start (no incumbent, exit 3).
+  const auto r = run(kExample + "fish_layout.obj " + kExample + "fish.obj --gap 0.3 --time-limit 60 --threads 1 --out " + out,
+                     dir);
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const auto report = read_report(out);

@@ -1,4 +1,4 @@
-add_executable(test_io test_export.cpp test_polygon_export.cpp test_textured_export.cpp)
+add_executable(test_io test_export.cpp test_polygon_export.cpp test_textured_export.cpp test_distortion_image.cpp)
 target_link_libraries(test_io PRIVATE test_main app_io ${VTK_LIBRARIES} TinyGLTF::TinyGLTF)
 target_include_directories(test_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../embed)
 target_compile_definitions(test_io PRIVATE LE_SHARED_DATA="${LE_SHARED_DATA}")
