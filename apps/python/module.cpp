@@ -395,6 +395,16 @@ public:
     }
     return nb::make_tuple(int_array(faces), points_array(bary));
   }
+  /// The exact map, the common refinement of both meshes (crossparam's
+  /// overlay.obj and overlay_on_b.obj): (points on A, face offsets, face
+  /// corners, points on B).
+  nb::tuple overlay() const {
+    embed::PolygonSoup on_a;
+    on_a.points = m_.overlay.on_a;
+    on_a.faces = m_.overlay.faces;
+    const nb::tuple a = from_soup(on_a);
+    return nb::make_tuple(a[0], a[1], a[2], points_array(m_.overlay.on_b));
+  }
   void save(const std::string& path) const { map::write_map(path, m_, a_.num_faces(), b_.num_faces()); }
   const map::CrossParameterization& figures() const { return m_; }
 
@@ -460,7 +470,7 @@ nb::dict distortion_summary(const map::Distortion& d) {
 }
 
 nb::tuple crossparam_call(const Mesh& layout, const Mesh& layout_b, const Mesh& a, const Mesh& b,
-                          const Settings& settings_a, const Settings& settings_b, bool smooth) {
+                          const Settings& settings_a, const Settings& settings_b, bool smooth, bool overlay) {
   std::unique_ptr<Embedded> models[2];
   for (int k = 0; k < 2; ++k) {
     const Mesh& target = k == 0 ? a : b;
@@ -484,12 +494,20 @@ nb::tuple crossparam_call(const Mesh& layout, const Mesh& layout_b, const Mesh& 
   std::optional<map::CrossParameterization> m;
   {
     nb::gil_scoped_release release;
-    m = map::cross_parameterize(ma.network, ma.problem.target, mb.network, mb.problem.target);
+    map::MapSettings map_settings;
+    map_settings.overlay = overlay;
+    m = map::cross_parameterize(ma.network, ma.problem.target, mb.network, mb.problem.target, map_settings);
   }
   nb::dict figures;
   figures["flipped_triangles"] = m->distortion_a_to_b.flipped_count + m->distortion_b_to_a.flipped_count;
   figures["a_to_b"] = distortion_summary(m->distortion_a_to_b);
   figures["b_to_a"] = distortion_summary(m->distortion_b_to_a);
+  nb::dict optimization;  // the keys of crossparam's report.json
+  optimization["energy_start"] = m->energy_start;
+  optimization["energy_final"] = m->energy_final;
+  optimization["rounds"] = m->rounds;
+  optimization["kept"] = m->optimized ? "optimized" : "tutte";
+  figures["optimization"] = optimization;
   figures["map_s"] = m->seconds;
   figures["a"] = ma.summary;
   figures["b"] = mb.summary;
@@ -548,6 +566,7 @@ NB_MODULE(_core, m) {
       .def("b_to_a_points", &Map::b_to_a_points)
       .def("vertex_images", &Map::vertex_images)
       .def("vertex_surface_points", &Map::vertex_surface_points)
+      .def("overlay", &Map::overlay)
       .def("save", &Map::save);
 
   m.def("read_mesh", [](const std::string& path) { return from_soup(embed::read_polygon_soup(path)); });

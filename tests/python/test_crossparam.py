@@ -27,6 +27,8 @@ def test_matches_the_report_of_the_command_line(tmp_path, pair):
     for side in ("a_to_b", "b_to_a"):
         for key, value in report[side].items():
             assert pair.report[side][key] == pytest.approx(value, rel=1e-9), (side, key)
+    for key, value in report["optimization"].items():
+        assert pair.optimization[key] == (value if isinstance(value, str) else pytest.approx(value, rel=1e-9)), key
     assert pair.report["a"]["cost"] == pytest.approx(report["a"]["cost"], rel=1e-12)
     assert pair.report["b"]["cost"] == pytest.approx(report["b"]["cost"], rel=1e-12)
 
@@ -76,3 +78,42 @@ def test_surface_points_give_the_vertex_images(pair):
     faces, bary = pair.surface_points("a_to_b")
     assert np.allclose(bary.sum(axis=1), 1) and (bary >= 0).all()
     assert np.allclose(np.einsum("nk,nkd->nd", bary, vb[fb[faces]]), pair.a_vertices_on_b, atol=1e-12)
+
+
+def polygon_areas(points, faces):
+    """Areas of planar-ish polygons by fan triangulation from their first corner."""
+    total = 0.0
+    for f in faces:
+        p = points[np.asarray(f)]
+        total += 0.5 * np.linalg.norm(np.cross(p[1:-1] - p[0], p[2:] - p[0]), axis=1).sum()
+    return total
+
+
+def mesh_area(v, f):
+    return 0.5 * np.linalg.norm(np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]]), axis=1).sum()
+
+
+def test_overlay_covers_both_surfaces_and_agrees_with_the_vertex_map(pair):
+    va, fa = le.read_mesh(A / "target.obj")
+    vb, fb = le.read_mesh(B / "target.obj")
+    faces, on_a, on_b = pair.overlay
+    assert len(on_a) == len(on_b) > len(va) and len(faces) > len(fa)
+    # Its pieces tile each surface: their areas add up to the surface's.
+    assert polygon_areas(on_a, faces) == pytest.approx(mesh_area(va, fa), rel=1e-9)
+    assert polygon_areas(on_b, faces) == pytest.approx(mesh_area(vb, fb), rel=1e-9)
+    # Every vertex of A is an overlay vertex (to rounding), and there its
+    # point on B is the vertex map's image.
+    images = pair.a_vertices_on_b
+    for v in range(len(va)):
+        distance = np.linalg.norm(on_a - va[v], axis=1)
+        i = int(np.argmin(distance))
+        assert distance[i] < 1e-12, v
+        assert np.linalg.norm(on_b[i] - images[v]) < 1e-9, v
+
+
+def test_overlay_is_empty_unless_asked_for():
+    shared(A), shared(B)
+    m = le.crossparam(A / "layout_cube.obj", A / "target.obj", B / "target.obj", landmarks_a=A / "landmarks_cube.vts",
+                      landmarks_b=B / "landmarks_cube.vts", threads=1, overlay=False)
+    faces, on_a, on_b = m.overlay
+    assert len(faces) == 0 and on_a.shape == (0, 3) and on_b.shape == (0, 3)

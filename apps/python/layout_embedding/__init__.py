@@ -237,6 +237,16 @@ class Map:
         self.flipped_triangles = report["flipped_triangles"]
         self.distortion_a_to_b = report["a_to_b"]
         self.distortion_b_to_a = report["b_to_a"]
+        self.optimization = report["optimization"]
+
+    @property
+    def overlay(self):
+        """The exact map: the common refinement of A's and B's meshes, as
+        (faces, on_a, on_b): convex polygons (an (m, k) array, or a list of
+        arrays when sizes differ) and per vertex its point on A and on B,
+        (n, 3) each. Empty unless crossparam(..., overlay=True)."""
+        on_a, offsets, corners, on_b = self._core.overlay()
+        return _faces_from_csr(offsets, corners), on_a, on_b
 
     @staticmethod
     def _apply(on_points, on_faces, points_or_faces, barycentric):
@@ -284,15 +294,17 @@ class Map:
 
 def crossparam(layout, a, b, landmarks_a=None, landmarks_b=None, layout_b=None, algo: str = "bnb",
                time_limit: Optional[float] = DEFAULT_TIME_LIMIT_S, threads: int = 0, smooth: bool = True,
-               progress=None) -> Map:
+               progress=None, overlay: bool = True) -> Map:
     """Maps models `a` and `b` onto each other through one layout embedded
     into both, as the `crossparam` command does. layout_b: the same layout
-    with vertex positions on B (for snapping landmarks on B)."""
+    with vertex positions on B (for snapping landmarks on B). overlay: build
+    the exact map (Map.overlay), as crossparam does."""
     sa = _settings(landmarks_a, algo, time_limit, 0.01, threads, progress, "auto", False)
     sb = _settings(landmarks_b, algo, time_limit, 0.01, threads, progress, "auto", False)
     la = _mesh(layout, "<layout array>")
     lb = la if layout_b is None else _mesh(layout_b, "<layout_b array>")
-    core, report = _core.crossparam(la, lb, _mesh(a, "<A array>"), _mesh(b, "<B array>"), sa, sb, bool(smooth))
+    core, report = _core.crossparam(la, lb, _mesh(a, "<A array>"), _mesh(b, "<B array>"), sa, sb, bool(smooth),
+                                    bool(overlay))
     return Map(core, report)
 
 
