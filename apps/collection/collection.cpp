@@ -151,7 +151,9 @@ struct RunningJob {
   std::size_t model;
   Clock::time_point start;
   std::string inputs;  ///< fingerprint when it started
-  bool killed = false;
+  bool killed = false;       ///< sent SIGTERM at the hard limit
+  Clock::time_point killed_at;
+  bool hard_killed = false;  ///< sent SIGKILL, the grace after SIGTERM over
   std::string last_progress;  ///< the log line last passed to on_progress
 };
 
@@ -182,10 +184,18 @@ pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
 JobStatus status_from_wait(int wait_status, bool killed_for_time, double wall_s, const fs::path& log) {
   JobStatus s;
   s.wall_s = wall_s;
-  // The job may have ended on its own just before the kill.
-  if (killed_for_time && WIFSIGNALED(wait_status) && WTERMSIG(wait_status) == SIGKILL) {
+  // The job may have ended on its own just before the signal.
+  if (killed_for_time && WIFSIGNALED(wait_status) &&
+      (WTERMSIG(wait_status) == SIGKILL || WTERMSIG(wait_status) == SIGTERM)) {
     s.outcome = JobOutcome::Timeout;
     s.reason = "killed after " + std::to_string(static_cast<long>(wall_s)) + " s (hard limit)";
+    return s;
+  }
+  if (killed_for_time && WIFEXITED(wait_status) && WEXITSTATUS(wait_status) == 128 + SIGTERM) {
+    s.outcome = JobOutcome::Timeout;
+    s.exit_code = WEXITSTATUS(wait_status);
+    s.reason = "stopped after " + std::to_string(static_cast<long>(wall_s)) +
+               " s (hard limit); its best embedding is in its report";
     return s;
   }
   if (WIFSIGNALED(wait_status)) {
@@ -358,7 +368,7 @@ int run_collection(const std::vector<CollectionModel>& models, const CollectionS
           "--out", (fs::path(settings.out_dir) / "models" / model.name).string(), "--time-limit", time_limit.str(),
           "--gap", gap.str(), "--threads", std::to_string(settings.threads_per_job)};
       running.push_back(
-          {spawn(argv, fs::path(settings.out_dir) / "logs" / (model.name + ".log")), m, Clock::now(), inputs, false, {}});
+          {spawn(argv, fs::path(settings.out_dir) / "logs" / (model.name + ".log")), m, Clock::now(), inputs, false, {}, false, {}});
     }
     // Poll: children end on their own, or are killed past the hard limit.
     bool reaped = false;
@@ -383,10 +393,18 @@ int run_collection(const std::vector<CollectionModel>& models, const CollectionS
         reaped = true;
         continue;
       }
+      // SIGTERM first: embed then ends its search and writes its best
+      // embedding; SIGKILL if it has not ended after the grace.
       if (!it->killed && wall > hard_limit_s) {
-        ::kill(-it->pid, SIGKILL);  // the job's process group
-        ::kill(it->pid, SIGKILL);   // in case it died before setpgid
+        ::kill(-it->pid, SIGTERM);  // the job's process group
+        ::kill(it->pid, SIGTERM);   // in case it died before setpgid
         it->killed = true;
+        it->killed_at = Clock::now();
+      } else if (it->killed && !it->hard_killed &&
+                 std::chrono::duration<double>(Clock::now() - it->killed_at).count() > settings.kill_grace_s) {
+        ::kill(-it->pid, SIGKILL);
+        ::kill(it->pid, SIGKILL);
+        it->hard_killed = true;
       }
       ++it;
     }
@@ -420,7 +438,8 @@ std::vector<SummaryRow> gather_summary(const std::vector<CollectionModel>& model
     row.reason = status->reason;
     row.wall_s = status->wall_s;
     std::ifstream in(fs::path(out_dir) / "models" / model.name / "report.json");
-    if (in && (status->outcome == JobOutcome::Ok || status->outcome == JobOutcome::NoEmbedding)) {
+    if (in && (status->outcome == JobOutcome::Ok || status->outcome == JobOutcome::NoEmbedding ||
+               (status->outcome == JobOutcome::Timeout && status->exit_code == 128 + SIGTERM))) {
       try {
         const Json report = Json::parse(in);
         if (report.value("complete", false)) row.bnb_cost = number_or_nan(report, "cost");

@@ -37,7 +37,7 @@ enum class JobOutcome {
   Failed,       ///< refused: bad input, missing landmarks, usage (exit 1, 2)
   Error,        ///< internal error (exit 4, other codes)
   Crashed,      ///< killed by a signal
-  Timeout,      ///< killed after the hard time limit
+  Timeout,      ///< stopped (SIGTERM, its best embedding written) or killed after the hard time limit
 };
 std::string to_string(JobOutcome outcome);
 std::optional<JobOutcome> parse_job_outcome(const std::string& name);
@@ -61,8 +61,10 @@ struct CollectionSettings {
   int jobs = 1;              ///< models at once
   int threads_per_job = 1;   ///< embed --threads
   bool retry_failed = false;  ///< rerun models whose status is not Ok
-  /// Kill a job after this many seconds; <= 0: 1.5 * time_limit_s + 60.
+  /// Stop a job (SIGTERM) after this many seconds; <= 0: 1.5 * time_limit_s + 60.
   double kill_after_s = 0;
+  /// Kill it (SIGKILL) if it has not ended this long after the SIGTERM.
+  double kill_grace_s = 10;
   /// Only these models (by name); empty = all.
   std::vector<std::string> only;
   /// Called from the calling thread after each job.

@@ -27,8 +27,9 @@ const char* kDescription = R"(Embed one template layout into every model of a co
 Each mesh in --models-dir (.obj .off .ply .stl) is embedded by its own `embed`
 process (branch-and-bound, greedy incumbents from all four orders) with the
 landmark file of the same stem from --landmarks-dir; layout vertex i sits on
-the model vertex given by line i. A crash, a refusal or a hang (killed after
-1.5 x --time-limit + 60 s) in one model loses nothing else.
+the model vertex given by line i. A crash, a refusal or a hang in one model
+loses nothing else: past 1.5 x --time-limit + 60 s a job gets SIGTERM (embed
+then writes its best embedding so far), and SIGKILL 10 s later.
 
 Resumable: a model counts as finished once its status file is written (after
 its process ended); a rerun skips finished models (--retry-failed reruns the

@@ -105,6 +105,43 @@ TEST_CASE("collection: a job past the hard limit is killed with its children", "
   REQUIRE_FALSE(fs::exists(marker));
 }
 
+TEST_CASE("collection: a job past the hard limit is stopped first and keeps what it wrote", "[collection]") {
+  TempDir dir;
+  const FakeCollection c(dir, 1);
+  // Like embed on SIGTERM: write the best embedding so far, exit 128 + 15.
+  const std::string exe = fake_embed(dir, "embed", R"(out="$7"
+report='{"complete": true, "cost": 12.5, "interrupted": true}'
+trap 'mkdir -p "$out"; echo "$report" > "$out/report.json"; exit 143' TERM
+sleep 30 &
+wait)");
+  CollectionSettings s = c.settings(exe);
+  s.kill_after_s = 0.5;
+  REQUIRE(run_collection(c.list, s) == 1);
+  const JobStatus status = read_job_status(c.out, "m1").value();
+  REQUIRE(status.outcome == JobOutcome::Timeout);
+  REQUIRE(status.exit_code == 143);
+  REQUIRE_THAT(status.reason, Contains("best embedding"));
+  const auto rows = gather_summary(c.list, c.out, c.layout);
+  REQUIRE(rows.size() == 1);
+  REQUIRE(rows[0].status == "timeout");
+  REQUIRE(rows[0].bnb_cost == 12.5);
+}
+
+TEST_CASE("collection: a job that ignores SIGTERM is killed after the grace", "[collection]") {
+  TempDir dir;
+  const FakeCollection c(dir, 1);
+  const std::string exe = fake_embed(dir, "embed", "trap '' TERM\nsleep 30");
+  CollectionSettings s = c.settings(exe);
+  s.kill_after_s = 0.5;
+  s.kill_grace_s = 0.5;
+  const auto t0 = std::chrono::steady_clock::now();
+  REQUIRE(run_collection(c.list, s) == 1);
+  REQUIRE(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 20);
+  const JobStatus status = read_job_status(c.out, "m1").value();
+  REQUIRE(status.outcome == JobOutcome::Timeout);
+  REQUIRE_THAT(status.reason, Contains("killed after"));
+}
+
 TEST_CASE("collection: jobs are seen to end even when SIGCHLD was inherited as ignored", "[collection]") {
   TempDir dir;
   const FakeCollection c(dir, 2);
