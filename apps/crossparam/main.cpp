@@ -49,11 +49,14 @@ Outputs in --out DIR (atomically):
   b_as_a.obj          A's connectivity on B's surface
   overlay.obj         the exact map: the common refinement of both meshes (convex pieces
                       of one triangle of A and one of B), its vertices on A
-  overlay_on_b.obj    the same faces with their vertices on B (vertex i of one is vertex i of the other)
+  overlay_on_b.obj    the same faces with their vertices on B (vertex i of one is vertex i of the other);
+                      both left out, with a warning and report.json's overlay_problem, if the
+                      clipping fails
   a_distortion.vtp    A with cell data area_ratio, conformal_ratio, symmetric_dirichlet, flipped (map A -> B)
   b_distortion.vtp    the same for B -> A
   paths_a.vtp, paths_b.vtp   the embedded layout on each model
-  report.json         flipped_triangles, distortion figures, embedding costs, time
+  report.json         flipped_triangles, distortion figures, optimization (energies, rounds,
+                      kept), embedding costs, rendered_png, rendered_distortion_png, time
   distortion.png      heat map (needs an X display): A coloured by its A -> B conformal
                       ratio s1/s2, B by its B -> A one, side by side and seen from the
                       same side; log scale from 1 (conformal, pale yellow) to
@@ -125,7 +128,7 @@ int main(int argc, char** argv) {
   // prints its bounds in full.
   if (!(std::isfinite(distortion_max) && distortion_max > 1)) {
     std::cerr << "error: --distortion-max must be a finite number above 1, got " << distortion_max << '\n';
-    return kUsage;
+    return kInvalidInput;  // as quadmesh's --edge-length and --up
   }
   std::optional<Eigen::Vector3d> up_vector;
   if (!apps::read_up_direction(up, up_vector)) return kInvalidInput;
@@ -185,8 +188,11 @@ int main(int argc, char** argv) {
     map::write_map(out->file("map.txt").string(), m, ma.num_faces(), mb.num_faces());
     io::write_obj(out->file("a_as_b.obj").string(), io::remeshed_surface(ma, mb, m.b_to_a));
     io::write_obj(out->file("b_as_a.obj").string(), io::remeshed_surface(mb, ma, m.a_to_b));
-    io::write_obj(out->file("overlay.obj").string(), io::PolygonSurface{m.overlay.on_a, m.overlay.faces, {}, {}});
-    io::write_obj(out->file("overlay_on_b.obj").string(), io::PolygonSurface{m.overlay.on_b, m.overlay.faces, {}, {}});
+    if (m.overlay_problem.empty()) {
+      io::write_obj(out->file("overlay.obj").string(), io::PolygonSurface{m.overlay.on_a, m.overlay.faces, {}, {}});
+      io::write_obj(out->file("overlay_on_b.obj").string(),
+                    io::PolygonSurface{m.overlay.on_b, m.overlay.faces, {}, {}});
+    }
     io::write_vtp(out->file("a_distortion.vtp").string(), io::distortion_surface(ma, m.distortion_a_to_b));
     io::write_vtp(out->file("b_distortion.vtp").string(), io::distortion_surface(mb, m.distortion_b_to_a));
     io::write_vtp(out->file("paths_a.vtp").string(), io::path_polylines(a.network), "layout_edge");
@@ -212,6 +218,8 @@ int main(int argc, char** argv) {
                 << m.distortion_a_to_b.mean_conformal_ratio << " (A -> B)\nwrote " << out_dir << "/\n";
     if (report["flipped_triangles"].get<int>() > 0)
       std::cerr << "warning: " << report["flipped_triangles"] << " triangles of the maps are flipped\n";
+    if (!m.overlay_problem.empty())
+      std::cerr << "warning: overlay.obj and overlay_on_b.obj not written: " << m.overlay_problem << '\n';
     return was_interrupted ? 128 + io::interrupt_signal() : kOk;
   });
 }

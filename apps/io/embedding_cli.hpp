@@ -166,7 +166,6 @@ private:
 /// it wrote itself (or any, with --force).
 constexpr const char* kWrittenByFile = ".written-by";
 
-/// --out (required: results land only where asked) and --force.
 /// The --up option's value (empty: not given) as a direction; false, with
 /// the error printed, if it is not a finite non-zero vector.
 inline bool read_up_direction(const std::vector<double>& up, std::optional<Eigen::Vector3d>& direction) {
@@ -177,6 +176,7 @@ inline bool read_up_direction(const std::vector<double>& up, std::optional<Eigen
   return false;
 }
 
+/// --out (required: results land only where asked) and --force.
 inline void add_output_options(CLI::App& app, std::string& out_dir, bool& force, const std::string& tool) {
   app.add_option("--out", out_dir,
                  "output directory: new, empty, or written by " + tool + " before (then replaced whole)")

@@ -234,7 +234,8 @@ double title_top(const RenderOptions& options) {
   // Font size height / 30 pixels; a line is about 1.2 of it, and the panel
   // is (1 - colour bar) of the height, 2 view units tall.
   const double line = 1.2 * std::max(12, options.height / 30) / (options.height * (1.0 - color_bar_fraction(options)));
-  return 1.0 - 2.0 * (0.06 + line * static_cast<double>(lines));
+  // Many lines on a small image: the models keep at least the lower half.
+  return std::max(0.0, 1.0 - 2.0 * (0.06 + line * static_cast<double>(lines)));
 }
 
 void add_title(vtkRenderer* renderer, const RenderOptions& options, std::size_t i) {

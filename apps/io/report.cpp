@@ -279,6 +279,7 @@ Json crossparam_report(const map::CrossParameterization& m, const MappedModel& a
                    {"rounds", m.rounds},
                    {"kept", m.optimized ? "optimized" : "tutte"}}},
                  {"map_s", m.seconds}};
+  if (!m.overlay_problem.empty()) report["overlay_problem"] = m.overlay_problem;
   report["a"] = mapped_model_json(a, algorithm);
   report["b"] = mapped_model_json(b, algorithm);
   report["preview"] = preview;

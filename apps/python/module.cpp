@@ -508,6 +508,7 @@ nb::tuple crossparam_call(const Mesh& layout, const Mesh& layout_b, const Mesh& 
   optimization["rounds"] = m->rounds;
   optimization["kept"] = m->optimized ? "optimized" : "tutte";
   figures["optimization"] = optimization;
+  if (!m->overlay_problem.empty()) figures["overlay_problem"] = m->overlay_problem;
   figures["map_s"] = m->seconds;
   figures["a"] = ma.summary;
   figures["b"] = mb.summary;

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <stdexcept>
 
 namespace map {
 
@@ -502,7 +503,11 @@ ChartMap map_through_charts(const MappedMesh& a_side, const MappedMesh& b_side, 
         if (halving > 0) {
           std::vector<Eigen::Vector2d> x = before;
           for (size_t i = 0; i < x.size(); ++i) x[i] += fraction * (after[i] - before[i]);
-          a_opt.set_variables(std::move(x));
+          try {
+            a_opt.set_variables(std::move(x));
+          } catch (const std::invalid_argument&) {
+            continue;  // a nearly flat triangle inverted by round-off: try a shorter step
+          }
         }
         std::vector<Chart::Location> moved_in_b = locate_centroids(a_opt, b_ref);
         const double moved_energy = composed_energy(a_opt, metric_under(a_opt, b_ref, b_metric, moved_in_b, false));
@@ -556,7 +561,10 @@ CrossParameterization cross_parameterize(const embed::PathNetwork& a, const embe
   ChartMap plain = map_through_charts(a_side, b_side, 0, 0, settings);
   say("map: Tutte charts, " + std::to_string(flipped(plain.map)) + " flipped triangles");
   ChartMap kept = std::move(plain);
-  if (settings.max_rounds > 0) {
+  // Charts too large to optimize (SeamlessSettings::max_variables) keep their Tutte maps.
+  const bool optimizable = kept.a_chart.optimized() && kept.b_chart.optimized();
+  if (!optimizable) say("map: the charts are too large to optimize; the Tutte charts' map is kept");
+  if (settings.max_rounds > 0 && optimizable) {
     ChartMap optimized = map_through_charts(a_side, b_side, kChartIterations, settings.max_rounds, settings);
     say("map: optimized, energy " + std::to_string(optimized.map.energy_start) + " -> " +
         std::to_string(optimized.map.energy_final) + " in " + std::to_string(optimized.map.rounds) + " rounds, " +
@@ -577,8 +585,14 @@ CrossParameterization cross_parameterize(const embed::PathNetwork& a, const embe
   CrossParameterization result = std::move(kept.map);
   say(std::string("map: kept the ") + (result.optimized ? "optimized map" : "Tutte charts' map"));
   if (settings.overlay) {
-    result.overlay = make_overlay(a_side.patches, kept.a_chart, b_side.patches, kept.b_chart, kept.a_in_b);
-    say("map: overlay of " + std::to_string(result.overlay.faces.size()) + " faces");
+    try {
+      result.overlay = make_overlay(a_side.patches, kept.a_chart, b_side.patches, kept.b_chart, kept.a_in_b);
+      say("map: overlay of " + std::to_string(result.overlay.faces.size()) + " faces");
+    } catch (const std::logic_error& e) {
+      // The map itself stands; only its common refinement is missing.
+      result.overlay_problem = e.what();
+      say("map: no overlay: " + result.overlay_problem);
+    }
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -191,15 +191,6 @@ Eigen::Matrix2d PlaneMetric::operator()(const Eigen::Vector2d& centroid) const {
   return at + d.x() * slope[0] + d.y() * slope[1];
 }
 
-Eigen::Matrix2d quarter_turn(int turns) {
-  switch (((turns % 4) + 4) % 4) {
-    case 0: return Eigen::Matrix2d::Identity();
-    case 1: return (Eigen::Matrix2d() << 0, -1, 1, 0).finished();
-    case 2: return -Eigen::Matrix2d::Identity();
-    default: return (Eigen::Matrix2d() << 0, 1, -1, 0).finished();
-  }
-}
-
 Eigen::Vector2d corner_position(const CornerSource& corner, const std::vector<Eigen::Vector2d>& x) {
   if (corner.variable < 0) return corner.offset;
   return corner.rotation * x[corner.variable] + corner.offset;

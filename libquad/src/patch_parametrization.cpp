@@ -1,13 +1,6 @@
 #include "quad/patch_parametrization.hpp"
 
-#include <unordered_map>
-
-
-#include <algorithm>
-#include <cstdint>
-#include <limits>
 #include <cmath>
-#include <stdexcept>
 
 namespace quad {
 
@@ -71,95 +64,6 @@ std::vector<Eigen::Vector2d> regular_polygon(int n) {
     corners.emplace_back(std::cos(a), std::sin(a));
   }
   return corners;
-}
-
-PatchParametrization::PatchParametrization(const PatchMesh& patch_mesh, int layout_face,
-                                           std::vector<Eigen::Vector2d> corners)
-    : patch_mesh_(&patch_mesh), layout_face_(layout_face), corners_(std::move(corners)) {
-  const embed::RefinableMesh& mesh = patch_mesh.mesh;
-  const auto& loop = patch_mesh.boundary[layout_face];
-  const auto& corner_index = patch_mesh.corner_index[layout_face];
-  if (corner_index.size() != corners_.size())
-    throw std::invalid_argument("patch " + std::to_string(layout_face) + " has " +
-                                std::to_string(corner_index.size()) + " corners but the domain " +
-                                std::to_string(corners_.size()));
-  const std::vector<Eigen::Vector2d> loop_uv = place_on_polygon(mesh, loop, corner_index, corners_);
-  map_ = map_disk(mesh, patch_mesh.faces[layout_face], loop, loop_uv);
-  if (map_.folded > 0)
-    throw std::runtime_error("patch of layout face " + std::to_string(layout_face) + ": the map onto its polygon folds " +
-                             std::to_string(map_.folded) + " triangles even with uniform weights");
-  std::unordered_map<std::uint64_t, int> triangle_of_directed_edge;
-  auto key = [](int a, int b) { return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b); };
-  for (size_t t = 0; t < map_.triangles.size(); ++t)
-    for (int k = 0; k < 3; ++k)
-      triangle_of_directed_edge[key(map_.triangles[t][k], map_.triangles[t][(k + 1) % 3])] = static_cast<int>(t);
-  neighbours_.resize(map_.triangles.size());
-  for (size_t t = 0; t < map_.triangles.size(); ++t)
-    for (int k = 0; k < 3; ++k) {
-      const int a = map_.triangles[t][(k + 1) % 3], b = map_.triangles[t][(k + 2) % 3];
-      const auto it = triangle_of_directed_edge.find(key(b, a));
-      neighbours_[t][k] = it == triangle_of_directed_edge.end() ? -1 : it->second;
-    }
-}
-
-Eigen::Vector3d PatchParametrization::barycentric(int triangle, const Eigen::Vector2d& uv) const {
-  const auto& tri = map_.triangles[triangle];
-  const Eigen::Vector2d &a = map_.uv[tri[0]], &b = map_.uv[tri[1]], &c = map_.uv[tri[2]];
-  const Eigen::Vector2d ab = b - a, ac = c - a, ap = uv - a;
-  const double det = ab.x() * ac.y() - ab.y() * ac.x();
-  const double beta = (ap.x() * ac.y() - ap.y() * ac.x()) / det;
-  const double gamma = (ab.x() * ap.y() - ab.y() * ap.x()) / det;
-  return {1 - beta - gamma, beta, gamma};
-}
-
-SurfacePoint PatchParametrization::surface_point(int triangle, const Eigen::Vector3d& barycentric) const {
-  // Round-off can put a point on an edge slightly outside its triangle.
-  Eigen::Vector3d bary = barycentric.cwiseMax(0.0);
-  bary /= bary.sum();
-  const embed::RefinableMesh& mesh = patch_mesh_->mesh;
-  SurfacePoint p;
-  p.face = map_.triangle_faces[triangle];
-  p.barycentric = bary;
-  for (int k = 0; k < 3; ++k) p.position += bary[k] * mesh.position(map_.vertices[map_.triangles[triangle][k]]);
-  p.normal = mesh.face_area_normal(p.face).normalized();
-  return p;
-}
-
-constexpr double kInsideTolerance = 1e-9;
-
-std::optional<SurfacePoint> PatchParametrization::lift(const Eigen::Vector2d& uv, int* hint) const {
-  // Visibility walk: step across the edge whose barycentric coordinate is
-  // most negative. The domain is convex and the map injective, so the walk
-  // ends at the triangle holding uv, or at the boundary if uv is outside.
-  // A step limit guards against cycling on round-off; then a full scan.
-  int t = hint && *hint >= 0 && *hint < static_cast<int>(map_.triangles.size()) ? *hint : 0;
-  const int max_steps = 4 * static_cast<int>(map_.triangles.size()) + 16;
-  for (int step = 0; step < max_steps; ++step) {
-    const Eigen::Vector3d bary = barycentric(t, uv);
-    int k;
-    const double worst = bary.minCoeff(&k);
-    if (worst >= -kInsideTolerance) {
-      if (hint) *hint = t;
-      return surface_point(t, bary);
-    }
-    if (neighbours_[t][k] < 0) break;  // outside, or a walk along the boundary: the scan decides
-    t = neighbours_[t][k];
-  }
-  return lift_by_scan(uv);
-}
-
-std::optional<SurfacePoint> PatchParametrization::lift_by_scan(const Eigen::Vector2d& uv) const {
-  int best = -1;
-  double best_min = -std::numeric_limits<double>::infinity();
-  for (int t = 0; t < static_cast<int>(map_.triangles.size()); ++t) {
-    const double m = barycentric(t, uv).minCoeff();
-    if (m > best_min) {
-      best_min = m;
-      best = t;
-    }
-  }
-  if (best < 0 || best_min < -kInsideTolerance) return std::nullopt;
-  return surface_point(best, barycentric(best, uv));
 }
 
 }  // namespace quad

@@ -143,7 +143,7 @@ TEST_CASE("crossparam: refusals exit with 2 and write nothing", "[apps]") {
   }
 }
 
-TEST_CASE("crossparam: a colour scale top that is no ratio above 1 is a usage error", "[apps]") {
+TEST_CASE("crossparam: a colour scale top that is no ratio above 1 is refused as invalid input", "[apps]") {
   TempDir dir;
   const Pair p = make_pair(dir);
   const std::string out = dir.file("out");
@@ -152,7 +152,7 @@ TEST_CASE("crossparam: a colour scale top that is no ratio above 1 is a usage er
                            " --landmarks-b " + p.landmarks + " --distortion-max " + bad + " --out " + out,
                        dir);
     INFO(bad << ": " << r.output);
-    CHECK(r.exit_code == 1);
+    CHECK(r.exit_code == 2);
     CHECK(r.output.find("--distortion-max must be a finite number above 1") != std::string::npos);
     CHECK(r.output.find("embedded the layout") == std::string::npos);
     CHECK_FALSE(fs::exists(out));

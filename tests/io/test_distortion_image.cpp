@@ -215,12 +215,15 @@ TEST_CASE("matched_view: a rotated copy is seen as the original is", "[io]") {
   const io::View view_b = io::matched_view(b, a, view_a);
   CHECK((view_b.direction - r * view_a.direction).norm() < 1e-9);
   CHECK((view_b.up - r * view_a.up).norm() < 1e-9);
-  // A mirror image is met by a rotation, never a reflection.
+  // A mirror image is met by a rotation, never a reflection: the proper
+  // rotation nearest to x -> -x on a shape thinnest along z turns it half
+  // way round y, diag(-1, 1, -1) (Kabsch, the smallest axis flipped).
   std::vector<Eigen::Vector3d> mirrored = a;
   for (auto& p : mirrored) p.x() = -p.x();
   const io::View view_m = io::matched_view(mirrored, a, view_a);
-  CHECK(std::abs(view_m.direction.norm() - 1) < 1e-9);
-  CHECK(std::abs(view_m.direction.dot(view_m.up)) < 1e-9);
+  const Eigen::Matrix3d half_turn_y = Eigen::Vector3d(-1, 1, -1).asDiagonal();
+  CHECK((view_m.direction - half_turn_y * view_a.direction).norm() < 1e-9);
+  CHECK((view_m.up - half_turn_y * view_a.up).norm() < 1e-9);
 
   CHECK_THROWS_WITH(io::matched_view(b, {a[0]}, view_a), Catch::Contains("need one each"));
   const io::View same = io::matched_view({a[0], a[1]}, {b[0], b[1]}, view_a);

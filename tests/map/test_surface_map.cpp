@@ -198,6 +198,8 @@ TEST_CASE("cross_parameterize: a sphere onto a bumpy sphere, optimized and overl
   REQUIRE(m.energy_final <= m.energy_start);
   REQUIRE(m.rounds >= 1);
   REQUIRE(m.energy_final < m.energy_start);
+  // The optimized map is the one kept (and overlaid) here.
+  REQUIRE(m.optimized);
   check_overlay(m.overlay, a.mesh, b.mesh);
   // Landmarks are overlay vertices on both surfaces at once.
   for (int l : landmarks) {

@@ -128,7 +128,7 @@ TEST_CASE("minimize_distortion: copies related by a quarter turn", "[quad][solve
             {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(1, 1, 0), Eigen::Vector3d(0, 1, 0)}};
   const Eigen::Vector2d shift(5, 2);
   CornerSource pinned;  // (0, 0)
-  const Eigen::Matrix2d turn = quarter_turn(1);
+  const Eigen::Matrix2d turn = (Eigen::Matrix2d() << 0, -1, 1, 0).finished();  // a quarter turn
   CornerSource a{0}, b{1};
   CornerSource a_turned{0, turn, shift}, b_turned{1, turn, shift}, c_turned{2, turn, shift};
   p.corners = {{pinned, a, b}, {a_turned, c_turned, b_turned}};

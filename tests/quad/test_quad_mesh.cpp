@@ -474,14 +474,15 @@ TEST_CASE("SeamlessParametrization: injective, corners pinned, charts glued acro
   REQUIRE(worst < 1e-9);
 }
 
-TEST_CASE("PatchParametrization: every patch is mapped injectively onto its polygon", "[quad]") {
+TEST_CASE("map_disk: every patch is mapped injectively onto its polygon", "[quad]") {
   PolygonSoup blob = shapes::icosphere(10);
   for (auto& p : blob.points) p *= 1 + 0.35 * std::sin(3 * p.x()) * std::cos(2 * p.y() + 1);
   const Embedded e = embed_greedy_on(blob, shapes::cube_layout());
   const quad::PatchMesh pm = quad::make_patch_mesh(e.network);
   for (int f = 0; f < 6; ++f) {
-    const quad::PatchParametrization param(pm, f, quad::regular_polygon(4));
-    const DiskMap& map = param.map();
+    const auto& loop = pm.boundary[f];
+    const DiskMap map = quad::map_disk(pm.mesh, pm.faces[f], loop,
+                                       quad::place_on_polygon(pm.mesh, loop, pm.corner_index[f], quad::regular_polygon(4)));
     REQUIRE(count_folded(map) == 0);
     // Total domain area equals the square's: no overlaps and no gaps.
     double area = 0;
@@ -490,13 +491,6 @@ TEST_CASE("PatchParametrization: every patch is mapped injectively onto its poly
       area += 0.5 * (a.x() * b.y() - a.y() * b.x());
     }
     REQUIRE(area == Approx(2.0).epsilon(1e-9));  // square with circumradius 1
-    // Lifting a vertex's image gives the vertex back.
-    for (size_t i = 0; i < map.vertices.size(); i += 7) {
-      const auto p = param.lift(map.uv[i]);
-      REQUIRE(p);
-      REQUIRE((p->position - pm.mesh.position(map.vertices[i])).norm() < 1e-9);
-    }
-    REQUIRE(!param.lift({2, 2}));
   }
 }
 

@@ -244,7 +244,8 @@ class Map:
         """The exact map: the common refinement of A's and B's meshes, as
         (faces, on_a, on_b): convex polygons (an (m, k) array, or a list of
         arrays when sizes differ) and per vertex its point on A and on B,
-        (n, 3) each. Empty unless crossparam(..., overlay=True)."""
+        (n, 3) each. Empty unless crossparam(..., overlay=True), or if its
+        clipping failed (report["overlay_problem"] says why)."""
         on_a, offsets, corners, on_b = self._core.overlay()
         return _faces_from_csr(offsets, corners), on_a, on_b
 

@@ -81,7 +81,8 @@ struct MapSettings {
   /// Most rounds (one Newton step each) of optimizing A's chart for the
   /// composed map; 0: only the Tutte charts' map.
   int max_rounds = 200;
-  /// Stop when a round lowers the energy by less than this fraction.
+  /// Each of the two phases (B's metric held still, then moving) ends when
+  /// a round lowers the energy by less than this fraction.
   double relative_tolerance = 1e-4;
   /// Whether to build the overlay (CrossParameterization::overlay).
   bool overlay = false;
@@ -103,6 +104,9 @@ struct CrossParameterization {
   /// fewer flipped triangles (the energies are still the optimization's).
   bool optimized = false;
   Overlay overlay;  ///< empty unless MapSettings::overlay
+  /// Why the overlay is empty although asked for (its clipping found a
+  /// piece of A not covered by B's triangles); empty otherwise.
+  std::string overlay_problem;
   double seconds = 0;
 };
 

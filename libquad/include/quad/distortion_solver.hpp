@@ -40,8 +40,7 @@ struct CornerSource {
   Eigen::Vector2d offset = Eigen::Vector2d::Zero();
 };
 
-/// The problem: every triangle's rest shape (its 3D corners, already in the
-/// units wanted in the plane) and where its three planar corners come from.
+/// A triangle's plane metric (see above):
 /// L(c) = at + (c - origin).x() slope[0] + (c - origin).y() slope[1], c the
 /// triangle's centroid in the plane.
 struct PlaneMetric {
@@ -51,6 +50,8 @@ struct PlaneMetric {
   Eigen::Matrix2d operator()(const Eigen::Vector2d& centroid) const;
 };
 
+/// The problem: every triangle's rest shape (its 3D corners, already in the
+/// units wanted in the plane) and where its three planar corners come from.
 /// Rest triangles with (nearly) no area carry no energy but still must not
 /// invert.
 struct DistortionProblem {
@@ -78,9 +79,6 @@ struct DistortionResult {
   std::vector<double> energy;
   bool converged = false;
 };
-
-/// The rotation by `turns` quarter turns counter-clockwise.
-Eigen::Matrix2d quarter_turn(int turns);
 
 /// Planar position of one corner under variables `x`.
 Eigen::Vector2d corner_position(const CornerSource& corner, const std::vector<Eigen::Vector2d>& x);

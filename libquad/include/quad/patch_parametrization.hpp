@@ -7,9 +7,6 @@
 #include "embed/path_network.hpp"
 
 #include <Eigen/Core>
-#include <array>
-#include <optional>
-#include <string>
 #include <vector>
 
 namespace quad {
@@ -53,39 +50,5 @@ struct SurfacePoint {
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
 };
 
-/// One patch mapped onto a convex polygon, with point location.
-class PatchParametrization {
-public:
-  /// Maps patch `layout_face` of `patch_mesh` onto the polygon `corners`
-  /// (counter-clockwise, one per corner of the face), each side's vertices
-  /// spaced by arc length. @throw std::runtime_error if the map folds even
-  /// with uniform weights.
-  PatchParametrization(const PatchMesh& patch_mesh, int layout_face, std::vector<Eigen::Vector2d> corners);
-  /// It keeps a pointer to the patch mesh: a temporary would dangle.
-  PatchParametrization(PatchMesh&&, int, std::vector<Eigen::Vector2d>) = delete;
-
-  int layout_face() const { return layout_face_; }
-  const std::vector<Eigen::Vector2d>& corners() const { return corners_; }
-  const DiskMap& map() const { return map_; }
-
-  /// The surface point whose image is `uv`; nullopt outside the polygon
-  /// (beyond a round-off tolerance). Found by walking across the domain
-  /// triangles from triangle `*hint` (0 if null), which is then set to the
-  /// triangle found: queries close to the previous one take a few steps.
-  std::optional<SurfacePoint> lift(const Eigen::Vector2d& uv, int* hint = nullptr) const;
-
-private:
-  const PatchMesh* patch_mesh_;
-  int layout_face_;
-  std::vector<Eigen::Vector2d> corners_;
-  DiskMap map_;
-  // Per triangle, the triangle across the edge opposite each corner (-1 on
-  // the boundary), for walking. A walk is not disturbed by the long slivers
-  // of strongly compressed maps, which ruin grids and bounding-box trees.
-  std::vector<std::array<int, 3>> neighbours_;
-  std::optional<SurfacePoint> lift_by_scan(const Eigen::Vector2d& uv) const;
-  SurfacePoint surface_point(int triangle, const Eigen::Vector3d& barycentric) const;
-  Eigen::Vector3d barycentric(int triangle, const Eigen::Vector2d& uv) const;
-};
 
 }  // namespace quad

@@ -110,7 +110,8 @@ public:
   const Motion& crossing(int triangle, int k) const { return crossing_[triangle][k]; }
   /// Minimizes again from the current charts, each triangle's energy now
   /// measured after its plane metric (DistortionProblem::plane_metric, one
-  /// per problem triangle). Returns the solver's energies.
+  /// per problem triangle). Returns the solver's energies; energy() stays
+  /// the first optimization's, and problem() keeps these metrics.
   std::vector<double> reoptimize(std::vector<PlaneMetric> plane_metric, const DistortionSettings& settings);
   /// Puts the charts back to earlier variables (from variables()).
   /// @throw std::invalid_argument if they invert a triangle or have the wrong size.
