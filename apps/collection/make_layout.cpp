@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
                 << " triangles, " << (t.is_closed() ? "closed, genus " + std::to_string(t.genus()) : "disk")
                 << " (mesh: " << topology.num_vertices << " vertices), " << result.collapses << " collapses ("
                 << result.unoriented_collapses << " without the orientation test, " << result.flips
-                << " edge flips), " << seconds << " s\n";
+                << " edge flips), " << result.delaunay_flips << " Delaunay flips, " << seconds << " s\n";
       if (result.opposed_triangles > 0)
         std::cout << "note: " << result.opposed_triangles
                   << " layout triangles face against the surface normals at their corners\n";

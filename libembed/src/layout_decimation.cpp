@@ -25,6 +25,10 @@ using DecimationMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
 /// sphere, Heawood's bound ceil((7 + sqrt(1 + 48 g)) / 2) for genus g, which
 /// is exact except for genus 2 (10; Jungerman and Ringel 1980). With
 /// boundary, 3 (a disk; other bordered surfaces are left to the decimation).
+/// Passes over all edges for the Delaunay flips: the triangles are straight
+/// in space, not on one fixed surface, so flips might cycle; this bounds them.
+constexpr int kMaxDelaunayPasses = 100;
+
 int minimum_vertices(const SurfaceTopology& t) {
   if (!t.is_closed()) return 3;
   const int g = t.genus();
@@ -221,6 +225,42 @@ LayoutDecimationResult decimate_to_landmarks(const PolygonSoup& soup, const std:
       stuck.erase(stuck.begin());
     }
     pending = std::move(stuck);
+  }
+
+  // Forced collapses leave landmarks of high valence (13 on homer with 24
+  // farthest points), whose quads and paths crowd round them. Flipping each
+  // edge whose opposite angles sum to more than pi (towards the Delaunay
+  // triangulation of the landmarks) spreads the valences, where the two new
+  // triangles face the surface as the collapses' do.
+  auto angle_at = [&](DecimationMesh::VertexHandle apex, DecimationMesh::VertexHandle a,
+                      DecimationMesh::VertexHandle b) {
+    const auto u = mesh.point(a) - mesh.point(apex), w = mesh.point(b) - mesh.point(apex);
+    return std::atan2(OpenMesh::cross(u, w).norm(), OpenMesh::dot(u, w));
+  };
+  auto faces_surface = [&](DecimationMesh::VertexHandle a, DecimationMesh::VertexHandle b,
+                           DecimationMesh::VertexHandle c) {
+    const auto n = OpenMesh::cross(mesh.point(b) - mesh.point(a), mesh.point(c) - mesh.point(a));
+    const auto surface_normal = normals[a.idx()] + normals[b.idx()] + normals[c.idx()];
+    double longest = 0;
+    for (const auto& [p, q] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}})
+      longest = std::max(longest, (mesh.point(q) - mesh.point(p)).sqrnorm());
+    return OpenMesh::dot(n, surface_normal) > 0 && n.norm() > 1e-9 * longest;
+  };
+  for (int pass = 0; pass < kMaxDelaunayPasses; ++pass) {
+    int flipped = 0;
+    for (auto e : mesh.edges()) {
+      if (mesh.status(e).deleted() || mesh.is_boundary(e) || !mesh.is_flip_ok(e)) continue;
+      const auto h = mesh.halfedge_handle(e, 0);
+      const auto a = mesh.from_vertex_handle(h), b = mesh.to_vertex_handle(h);
+      const auto c = mesh.to_vertex_handle(mesh.next_halfedge_handle(h));
+      const auto d = mesh.to_vertex_handle(mesh.next_halfedge_handle(mesh.opposite_halfedge_handle(h)));
+      if (angle_at(c, a, b) + angle_at(d, b, a) <= M_PI + 1e-9) continue;
+      if (!faces_surface(a, d, c) || !faces_surface(d, b, c)) continue;
+      mesh.flip(e);
+      ++flipped;
+      ++result.delaunay_flips;
+    }
+    if (flipped == 0) break;
   }
 
   std::vector<int> layout_index(mesh.n_vertices(), -1);

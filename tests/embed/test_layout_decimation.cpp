@@ -186,3 +186,48 @@ TEST_CASE("landmarks for make-layout: id files of any count, or a mesh's positio
   REQUIRE_THROWS_WITH(read_landmarks(write_text(dir.file("empty.txt"), "# nothing\n"), target),
                       Contains("empty.txt: contains no landmarks"));
 }
+
+TEST_CASE("decimate_to_landmarks: on a sphere the layout is the landmarks' convex hull", "[decimation]") {
+  // Points on a sphere in general position (jittered, then back on the
+  // sphere): their Delaunay triangulation is their convex hull, which the
+  // flips after the collapses reach; the hull is found here by brute force.
+  PolygonSoup sphere = shapes::icosphere(12);
+  std::uint32_t state = 12345;
+  auto jitter = [&] {
+    state = state * 1664525u + 1013904223u;
+    return 0.04 * (static_cast<double>(state >> 8) / (1u << 24) - 0.5);
+  };
+  for (auto& p : sphere.points) {
+    p += Eigen::Vector3d(jitter(), jitter(), jitter());
+    p.normalize();
+  }
+  // Unevenly spread: a dense cap and a sparse rest, where regions meeting
+  // along mesh edges leave edges that are not Delaunay.
+  std::vector<int> landmarks;
+  for (int v = 0; v < static_cast<int>(sphere.points.size()) && landmarks.size() < 30; v += 37)
+    if (sphere.points[v].z() > 0.6 || v % 3 == 0) landmarks.push_back(v);
+  const auto r = decimate_to_landmarks(sphere, landmarks);
+  const auto& p = r.layout.points;
+  const int n = static_cast<int>(p.size());
+  std::set<std::array<int, 3>> hull, layout;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      for (int k = j + 1; k < n; ++k) {
+        const Eigen::Vector3d normal = (p[j] - p[i]).cross(p[k] - p[i]);
+        int above = 0, below = 0;
+        for (int l = 0; l < n; ++l) {
+          const double d = normal.dot(p[l] - p[i]);
+          above += d > 1e-12;
+          below += d < -1e-12;
+        }
+        if (above == 0 || below == 0) hull.insert({i, j, k});
+      }
+  for (const auto& f : r.layout.faces) {
+    std::array<int, 3> t{f[0], f[1], f[2]};
+    std::sort(t.begin(), t.end());
+    layout.insert(t);
+  }
+  INFO("landmarks " << n << ", Delaunay flips " << r.delaunay_flips);
+  REQUIRE(hull.size() == static_cast<size_t>(2 * n - 4));
+  REQUIRE(layout == hull);
+}

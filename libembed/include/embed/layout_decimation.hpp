@@ -20,6 +20,7 @@ struct LayoutDecimationResult {
   /// Collapses made without the orientation test, when no checked one was left.
   int unoriented_collapses = 0;
   int flips = 0;  ///< edge flips that unblocked such collapses
+  int delaunay_flips = 0;  ///< edge flips afterwards, towards the landmarks' Delaunay triangulation
   /// Layout triangles facing against the surface normals at their corners.
   int opposed_triangles = 0;
 };
