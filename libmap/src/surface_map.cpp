@@ -128,6 +128,7 @@ Chart make_chart(const quad::PatchMesh& patch_mesh, const std::vector<quad::Poly
   settings.unit_length = std::sqrt(surface_area / domain_area);
   // The composed map's energy, so that the start is already of its kind.
   settings.solver = {kMapEnergy.conformal_weight, 0.0, iterations, 1e-4, {}};
+  settings.corner_weight = 0;  // measured for quads only
   return quad::SeamlessParametrization(patch_mesh, polygons, settings);
 }
 

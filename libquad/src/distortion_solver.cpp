@@ -25,16 +25,22 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 struct RestShape {
   Eigen::Matrix2d inverse = Eigen::Matrix2d::Zero();
   double weight = 0;
+  double isometric = 0;  ///< DistortionProblem::isometric_weight
 };
 
 std::vector<RestShape> rest_shapes(const DistortionProblem& problem) {
   std::vector<RestShape> shapes(problem.rest.size());
   std::vector<double> areas(problem.rest.size(), 0);
-  double total = 0;
+  if (!problem.isometric_weight.empty() && problem.isometric_weight.size() != problem.rest.size())
+    throw std::invalid_argument("distortion solver: " + std::to_string(problem.isometric_weight.size()) +
+                                " isometric weights for " + std::to_string(problem.rest.size()) + " triangles");
+  auto extra = [&](size_t t) { return problem.isometric_weight.empty() ? 0.0 : problem.isometric_weight[t]; };
+  double total = 0, weighted_total = 0;
   for (size_t t = 0; t < problem.rest.size(); ++t) {
     const auto& p = problem.rest[t];
     areas[t] = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
     total += areas[t];
+    weighted_total += areas[t] * (1 + extra(t));
   }
   if (!(total > 0)) throw std::invalid_argument("distortion solver: the rest triangles have no area");
   if (!problem.plane_metric.empty() && problem.plane_metric.size() != problem.rest.size())
@@ -49,7 +55,8 @@ std::vector<RestShape> rest_shapes(const DistortionProblem& problem) {
     Eigen::Matrix2d edges;
     edges << l1, e1.dot(e2) / l1, 0, 2 * areas[t] / l1;
     shapes[t].inverse = edges.inverse();
-    shapes[t].weight = areas[t] / total;
+    shapes[t].weight = areas[t] * (1 + extra(t)) / weighted_total;
+    shapes[t].isometric = extra(t);
   }
   return shapes;
 }
@@ -77,14 +84,15 @@ struct LocalEnergy {
   Eigen::Matrix4d hessian;
 };
 
-double local_value(const Eigen::Matrix2d& jacobian, const DistortionSettings& settings) {
+double local_value(const Eigen::Matrix2d& jacobian, const DistortionSettings& settings, double isometric) {
   const double s = jacobian.squaredNorm(), det = jacobian.determinant();
   const double c = settings.conformal_weight, p = settings.plane_area_weight;
-  const double f = (1 - c) * s * (1 + 1 / (det * det)) + c * 2 * s / det;
-  return (1 - p) * f + p * f * det;
+  const double sd = s * (1 + 1 / (det * det));
+  const double f = (1 - c) * sd + c * 2 * s / det;
+  return ((1 - p) * f + p * f * det + isometric * sd) / (1 + isometric);
 }
 
-LocalEnergy local_energy(const Eigen::Matrix2d& jacobian, const DistortionSettings& settings) {
+LocalEnergy local_energy(const Eigen::Matrix2d& jacobian, const DistortionSettings& settings, double isometric) {
   const Eigen::Vector4d j(jacobian(0, 0), jacobian(0, 1), jacobian(1, 0), jacobian(1, 1));
   const double s = j.squaredNorm();
   const double det = jacobian.determinant();
@@ -97,16 +105,20 @@ LocalEnergy local_energy(const Eigen::Matrix2d& jacobian, const DistortionSettin
   const Eigen::Matrix4d jd = j * ddet.transpose() + ddet * j.transpose();
   const Eigen::Matrix4d dd = ddet * ddet.transpose();
   const Eigen::Matrix4d identity = Eigen::Matrix4d::Identity();
-  // f = (1 - c) s (1 + 1/det^2) + c 2 s / det
-  const double f = (1 - c) * s * (1 + inv2) + c * 2 * s * inv1;
-  const Eigen::Vector4d gf = (1 - c) * (2 * (1 + inv2) * j - 2 * s * inv3 * ddet) + c * 2 * (2 * inv1 * j - s * inv2 * ddet);
-  const Eigen::Matrix4d hf = (1 - c) * (2 * (1 + inv2) * identity - 4 * inv3 * jd + s * (6 * inv4 * dd - 2 * inv3 * hdet)) +
-                             c * 2 * (2 * inv1 * identity - 2 * inv2 * jd + 2 * s * inv3 * dd - s * inv2 * hdet);
-  // (1 - p) f + p f det
+  // SD = s (1 + 1/det^2), MIPS = 2 s / det, f = (1 - c) SD + c MIPS
+  const double sd = s * (1 + inv2);
+  const Eigen::Vector4d g_sd = 2 * (1 + inv2) * j - 2 * s * inv3 * ddet;
+  const Eigen::Matrix4d h_sd = 2 * (1 + inv2) * identity - 4 * inv3 * jd + s * (6 * inv4 * dd - 2 * inv3 * hdet);
+  const double f = (1 - c) * sd + c * 2 * s * inv1;
+  const Eigen::Vector4d gf = (1 - c) * g_sd + c * 2 * (2 * inv1 * j - s * inv2 * ddet);
+  const Eigen::Matrix4d hf = (1 - c) * h_sd + c * 2 * (2 * inv1 * identity - 2 * inv2 * jd + 2 * s * inv3 * dd - s * inv2 * hdet);
+  // ((1 - p) f + p f det + i SD) / (1 + i), i the triangle's isometric weight
+  const double scale = 1 / (1 + isometric);
   LocalEnergy e;
-  e.value = (1 - p) * f + p * f * det;
-  e.gradient = (1 - p) * gf + p * (gf * det + f * ddet);
-  const Eigen::Matrix4d h = (1 - p) * hf + p * (hf * det + gf * ddet.transpose() + ddet * gf.transpose() + f * hdet);
+  e.value = scale * ((1 - p) * f + p * f * det + isometric * sd);
+  e.gradient = scale * ((1 - p) * gf + p * (gf * det + f * ddet) + isometric * g_sd);
+  const Eigen::Matrix4d h =
+      scale * ((1 - p) * hf + p * (hf * det + gf * ddet.transpose() + ddet * gf.transpose() + f * hdet) + isometric * h_sd);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(h);
   e.hessian = eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() * eigen.eigenvectors().transpose();
   return e;
@@ -179,7 +191,7 @@ double energy_of(const DistortionProblem& problem, const std::vector<RestShape>&
     if (shapes[t].weight == 0) continue;
     const Eigen::Matrix2d metric = metric_at(problem, t, c);
     if (!(metric.determinant() > 0)) return kInfinity;
-    energy += shapes[t].weight * local_value(metric * e * shapes[t].inverse, settings);
+    energy += shapes[t].weight * local_value(metric * e * shapes[t].inverse, settings, shapes[t].isometric);
   }
   return energy;
 }
@@ -246,7 +258,7 @@ DistortionResult minimize_distortion(const DistortionProblem& problem, std::vect
       const auto corners = triangle_corners(problem, t, result.x);
       const Eigen::Matrix2d plane_jacobian = edge_matrix(corners) * shapes[t].inverse;
       const Eigen::Matrix2d metric = metric_at(problem, t, corners);
-      const LocalEnergy local = local_energy(metric * plane_jacobian, settings);
+      const LocalEnergy local = local_energy(metric * plane_jacobian, settings, shapes[t].isometric);
       const Eigen::Matrix<double, 4, 6> derivative =
           problem.plane_metric.empty() ? derivatives[t] : jacobian_derivative(shapes[t].inverse, metric);
       Eigen::Matrix<double, 6, 1> g = shapes[t].weight * derivative.transpose() * local.gradient;

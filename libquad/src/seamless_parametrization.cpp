@@ -191,6 +191,21 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
     }
   }
 
+  if (settings.corner_weight > 0) {
+    problem_.isometric_weight.assign(problem_.rest.size(), 0.0);
+    for (int p = 0; p < num_patches; ++p) {
+      const auto& loop = patch_mesh.boundary[patches_[p].layout_face];
+      std::vector<Eigen::Vector3d> corner_points;
+      for (int k : patches_[p].loop_corner) corner_points.push_back(scale * mesh.position(loop[k]));
+      const int end = p + 1 < num_patches ? first_triangle_[p + 1] : static_cast<int>(problem_.rest.size());
+      for (int t = first_triangle_[p]; t < end; ++t) {
+        const Eigen::Vector3d centroid = (problem_.rest[t][0] + problem_.rest[t][1] + problem_.rest[t][2]) / 3;
+        double d2 = std::numeric_limits<double>::infinity();
+        for (const auto& c : corner_points) d2 = std::min(d2, (c - centroid).squaredNorm());
+        problem_.isometric_weight[t] = settings.corner_weight * std::exp(-d2 / (settings.corner_radius * settings.corner_radius));
+      }
+    }
+  }
   if (problem_.num_variables > settings.max_variables) {
     energy_ = {distortion_energy(problem_, x_, settings.solver)};
     return;

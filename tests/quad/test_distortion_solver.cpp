@@ -97,6 +97,52 @@ TEST_CASE("minimize_distortion: a flat grid returns to the identity", "[quad][so
   }
 }
 
+TEST_CASE("minimize_distortion: isometric weights keep the flat grid's identity", "[quad][solver]") {
+  // Uneven extra weights (as near a layout's corners) must not move the
+  // optimum of an isometric problem: the symmetric Dirichlet energy they add
+  // is least at the isometry too.
+  FlatGrid g = flat_grid([](const Eigen::Vector2d& p) { return p; });
+  g.problem.isometric_weight.resize(g.problem.rest.size());
+  for (size_t t = 0; t < g.problem.rest.size(); ++t) {
+    const Eigen::Vector3d centroid = (g.problem.rest[t][0] + g.problem.rest[t][1] + g.problem.rest[t][2]) / 3;
+    g.problem.isometric_weight[t] = 10 * std::exp(-centroid.head<2>().squaredNorm());
+  }
+  DistortionSettings settings;
+  settings.conformal_weight = 0.9;
+  settings.plane_area_weight = 0.5;
+  std::vector<Eigen::Vector2d> start = g.start;
+  for (auto& x : start) x += 0.3 * Eigen::Vector2d(std::sin(x.y()), std::cos(x.x()) - 1) * std::sin(x.x() / 8 * M_PI);
+  REQUIRE(count_inverted(g.problem, start) == 0);
+  const DistortionResult r = minimize_distortion(g.problem, start, settings);
+  REQUIRE(r.converged);
+  REQUIRE(r.energy.back() == Approx(4).epsilon(1e-7));
+  for (size_t i = 0; i < r.x.size(); ++i) REQUIRE((r.x[i] - g.truth[i]).norm() < 1e-4);
+}
+
+TEST_CASE("distortion_energy: an isometric weight adds the symmetric Dirichlet energy", "[quad][solver]") {
+  // Two equal rest triangles, all corners pinned: one placed isometrically,
+  // one stretched twice along x (MIPS 2 |J|^2 / det = 5, symmetric Dirichlet
+  // |J|^2 (1 + 1/det^2) = 6.25).
+  DistortionProblem p;
+  const std::array<Eigen::Vector3d, 3> rest{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0),
+                                            Eigen::Vector3d(0, 1, 0)};
+  p.rest = {rest, rest};
+  auto pinned = [](double x, double y) {
+    CornerSource c;
+    c.offset = {x, y};
+    return c;
+  };
+  p.corners = {{pinned(0, 0), pinned(1, 0), pinned(0, 1)}, {pinned(5, 0), pinned(7, 0), pinned(5, 1)}};
+  DistortionSettings mips;
+  mips.conformal_weight = 1;
+  REQUIRE(distortion_energy(p, {}, mips) == Approx((4 + 5) / 2.0));
+  // Weight 3 on the stretched one: (5 + 3 * 6.25) / 4 there, counted 4 times.
+  p.isometric_weight = {0, 3};
+  REQUIRE(distortion_energy(p, {}, mips) == Approx((4 + 4 * (5 + 3 * 6.25) / 4) / 5));
+  p.isometric_weight = {1};
+  REQUIRE_THROWS_AS(distortion_energy(p, {}, mips), std::invalid_argument);
+}
+
 TEST_CASE("minimize_distortion: every step is injective and lowers the energy", "[quad][solver]") {
   // The boundary bent into a trapezoid, squeezed on one side: no isometry,
   // and the Tutte start (affine on each row, not overall) is not optimal.

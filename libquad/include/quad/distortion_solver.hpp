@@ -61,6 +61,11 @@ struct DistortionProblem {
   /// Per triangle, L above (positive determinant where the energy is
   /// evaluated; elsewhere the energy is infinite); empty: the identity.
   std::vector<PlaneMetric> plane_metric;
+  /// Per triangle, i >= 0: its energy is (f' + i SD) / (1 + i), f' the
+  /// energy above, and its share of the total 1 + i times its area's, so
+  /// the energy stays a weighted mean (4 for an isometry), and the
+  /// isometry stays the minimum. Empty: 0 everywhere.
+  std::vector<double> isometric_weight;
 };
 
 struct DistortionSettings {

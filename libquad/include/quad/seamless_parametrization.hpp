@@ -39,6 +39,14 @@ struct PolygonPatch {
 struct SeamlessSettings {
   /// Model length of one unit in the plane (a quad's edge).
   double unit_length = 1;
+  /// Where a layout does not fit its landmarks (the sides of one chord ring
+  /// differ in length), the optimum put the misfit round the corners, the
+  /// charts' cones, and twisted the quads there. Each triangle gets the
+  /// isometric weight corner_weight exp(-(d / corner_radius)^2)
+  /// (DistortionProblem::isometric_weight), d its distance from its patch's
+  /// nearest corner in plane units (docs/BENCHMARKS.md).
+  double corner_weight = 3;
+  double corner_radius = 1.5;
   /// Mostly conformal, half per plane area: on the synthetic and shared
   /// layouts this gave the fewest inverted quads (docs/BENCHMARKS.md). Stop
   /// when an iteration gains less than 1e-4 of the energy: 1e-6 ran the
