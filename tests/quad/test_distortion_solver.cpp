@@ -79,6 +79,22 @@ DistortionProblem unit_triangle_one_free_corner() {
 
 }  // namespace
 
+namespace {
+
+/// From a start away from the optimum (every interior vertex pushed by a
+/// smooth swirl), the solver comes back to the grid itself, energy 4.
+void require_return_to_identity(const FlatGrid& g, const DistortionSettings& settings) {
+  std::vector<Eigen::Vector2d> start = g.start;
+  for (auto& x : start) x += 0.3 * Eigen::Vector2d(std::sin(x.y()), std::cos(x.x()) - 1) * std::sin(x.x() / 8 * M_PI);
+  REQUIRE(count_inverted(g.problem, start) == 0);
+  const DistortionResult r = minimize_distortion(g.problem, start, settings);
+  REQUIRE(r.converged);
+  REQUIRE(r.energy.back() == Approx(4).epsilon(1e-7));
+  for (size_t i = 0; i < r.x.size(); ++i) REQUIRE((r.x[i] - g.truth[i]).norm() < 1e-4);
+}
+
+}  // namespace
+
 TEST_CASE("minimize_distortion: a flat grid returns to the identity", "[quad][solver]") {
   const FlatGrid g = flat_grid([](const Eigen::Vector2d& p) { return p; });
   for (const auto& [c, p] : {std::pair{0.0, 0.0}, {0.9, 0.5}, {1.0, 0.0}}) {
@@ -86,14 +102,7 @@ TEST_CASE("minimize_distortion: a flat grid returns to the identity", "[quad][so
     DistortionSettings settings;
     settings.conformal_weight = c;
     settings.plane_area_weight = p;
-    // Start away from the optimum: every interior vertex pushed by a smooth swirl.
-    std::vector<Eigen::Vector2d> start = g.start;
-    for (auto& x : start) x += 0.3 * Eigen::Vector2d(std::sin(x.y()), std::cos(x.x()) - 1) * std::sin(x.x() / 8 * M_PI);
-    REQUIRE(count_inverted(g.problem, start) == 0);
-    const DistortionResult r = minimize_distortion(g.problem, start, settings);
-    REQUIRE(r.converged);
-    REQUIRE(r.energy.back() == Approx(4).epsilon(1e-7));
-    for (size_t i = 0; i < r.x.size(); ++i) REQUIRE((r.x[i] - g.truth[i]).norm() < 1e-4);
+    require_return_to_identity(g, settings);
   }
 }
 
@@ -110,13 +119,7 @@ TEST_CASE("minimize_distortion: isometric weights keep the flat grid's identity"
   DistortionSettings settings;
   settings.conformal_weight = 0.9;
   settings.plane_area_weight = 0.5;
-  std::vector<Eigen::Vector2d> start = g.start;
-  for (auto& x : start) x += 0.3 * Eigen::Vector2d(std::sin(x.y()), std::cos(x.x()) - 1) * std::sin(x.x() / 8 * M_PI);
-  REQUIRE(count_inverted(g.problem, start) == 0);
-  const DistortionResult r = minimize_distortion(g.problem, start, settings);
-  REQUIRE(r.converged);
-  REQUIRE(r.energy.back() == Approx(4).epsilon(1e-7));
-  for (size_t i = 0; i < r.x.size(); ++i) REQUIRE((r.x[i] - g.truth[i]).norm() < 1e-4);
+  require_return_to_identity(g, settings);
 }
 
 TEST_CASE("distortion_energy: an isometric weight adds the symmetric Dirichlet energy", "[quad][solver]") {
@@ -250,7 +253,7 @@ TEST_CASE("minimize_distortion: a plane metric that moves with the triangle", "[
   for (size_t i = 1; i < r.energy.size(); ++i) REQUIRE(r.energy[i] <= r.energy[i - 1]);
   const double best = distortion_energy(p, r.x);
   REQUIRE(best == Approx(r.energy.back()));
-  for (const Eigen::Vector2d step : {Eigen::Vector2d(1e-4, 0), Eigen::Vector2d(-1e-4, 0), Eigen::Vector2d(0, 1e-4),
+  for (const Eigen::Vector2d& step : {Eigen::Vector2d(1e-4, 0), Eigen::Vector2d(-1e-4, 0), Eigen::Vector2d(0, 1e-4),
                                      Eigen::Vector2d(0, -1e-4)})
     REQUIRE(distortion_energy(p, {r.x[0] + step}) >= best - 1e-12);
   // Held still at the start's metric, the optimum is elsewhere.
