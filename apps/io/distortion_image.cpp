@@ -1,5 +1,7 @@
 #include "io/distortion_image.hpp"
 
+#include "io/map_export.hpp"
+
 #include <cstdio>
 #include <stdexcept>
 
@@ -16,16 +18,6 @@ void check_fits(const std::string& prefix, const char* which, const embed::Refin
                                 std::to_string(d.flipped.size()) + " flipped flags for " + std::to_string(faces) +
                                 " triangles (need one each)");
   }
-}
-
-PolygonSurface plain_surface(const embed::RefinableMesh& mesh) {
-  PolygonSurface s;
-  for (int v = 0; v < mesh.num_vertices(); ++v) s.points.push_back(mesh.position(v));
-  for (int f = 0; f < mesh.num_faces(); ++f) {
-    const auto fv = mesh.face_vertices(f);
-    s.polygons.push_back({fv[0], fv[1], fv[2]});
-  }
-  return s;
 }
 
 std::string title(const std::string& model, const std::string& direction, const map::Distortion& d) {
@@ -54,9 +46,9 @@ DistortionImageResult render_distortion_png(const std::string& path, const embed
                    title("B: " + options.name_b, "B -> A", b_to_a)};
 
   RenderLayer layer_a, layer_b;
-  layer_a.surface = plain_surface(a);
+  layer_a.surface = polygon_surface(a);
   layer_a.colors = distortion_colors(a_to_b.conformal_ratio, a_to_b.flipped, options.scale);
-  layer_b.surface = plain_surface(b);
+  layer_b.surface = polygon_surface(b);
   layer_b.colors = distortion_colors(b_to_a.conformal_ratio, b_to_a.flipped, options.scale);
   // Enough light everywhere that a shaded pale yellow is not read as a red.
   layer_a.ambient = layer_b.ambient = 0.35f;

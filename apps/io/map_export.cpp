@@ -32,13 +32,18 @@ LabeledSurface remeshed_surface(const embed::RefinableMesh& mesh, const embed::R
   return s;
 }
 
-PolygonSurface distortion_surface(const embed::RefinableMesh& mesh, const map::Distortion& d) {
+PolygonSurface polygon_surface(const embed::RefinableMesh& mesh) {
   PolygonSurface s;
   for (int v = 0; v < mesh.num_vertices(); ++v) s.points.push_back(mesh.position(v));
   for (int f = 0; f < mesh.num_faces(); ++f) {
     const auto fv = mesh.face_vertices(f);
     s.polygons.push_back({fv[0], fv[1], fv[2]});
   }
+  return s;
+}
+
+PolygonSurface distortion_surface(const embed::RefinableMesh& mesh, const map::Distortion& d) {
+  PolygonSurface s = polygon_surface(mesh);
   s.double_cell_data = {{"area_ratio", d.area_ratio},
                         {"conformal_ratio", d.conformal_ratio},
                         {"symmetric_dirichlet", d.symmetric_dirichlet}};

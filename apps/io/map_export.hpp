@@ -17,6 +17,9 @@ namespace io {
 LabeledSurface remeshed_surface(const embed::RefinableMesh& mesh, const embed::RefinableMesh& connectivity,
                                 const map::VertexMap& to_mesh);
 
+/// `mesh`'s vertices and triangles.
+PolygonSurface polygon_surface(const embed::RefinableMesh& mesh);
+
 /// `mesh` with the distortion per triangle as cell data (area_ratio,
 /// conformal_ratio, symmetric_dirichlet, flipped).
 PolygonSurface distortion_surface(const embed::RefinableMesh& mesh, const map::Distortion& d);

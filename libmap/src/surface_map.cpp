@@ -256,8 +256,7 @@ double composed_energy(const Chart& chart, std::vector<quad::PlaneMetric> metric
 /// landmarks exactly onto landmarks.
 VertexMap lift_vertices(const embed::PathNetwork& from, const embed::RefinableMesh& from_mesh,
                         const quad::PatchMesh& from_patches, const Chart& from_chart, const embed::PathNetwork& to,
-                        const embed::RefinableMesh& to_mesh, const SurfaceLocator& on_to_mesh,
-                        const quad::PatchMesh& to_patches, const Chart& to_chart,
+                        const embed::RefinableMesh& to_mesh, const SurfaceLocator& on_to_mesh, const Chart& to_chart,
                         const std::vector<Chart::Location>& located) {
   const int n = from_mesh.num_vertices();
   VertexMap m;
@@ -276,11 +275,7 @@ VertexMap lift_vertices(const embed::PathNetwork& from, const embed::RefinableMe
       const auto p = to_chart.walk(located[t], uv[k]);
       if (!p) throw std::logic_error("a point of layout face " + std::to_string(from_chart.triangle_patch()[t]) +
                                      " maps outside its partner");
-      const auto tv = to_patches.mesh.face_vertices(to_chart.triangle_faces()[p->triangle]);
-      Eigen::Vector3d bary = p->barycentric.cwiseMax(0.0);  // round-off just outside an edge
-      bary /= bary.sum();
-      m.image[v] = on_to_mesh.locate(bary[0] * to_patches.mesh.position(tv[0]) + bary[1] * to_patches.mesh.position(tv[1]) +
-                                  bary[2] * to_patches.mesh.position(tv[2]));
+      m.image[v] = on_to_mesh.locate(to_chart.surface_point(*p).position);
       done[v] = 1;
     }
   }
@@ -529,8 +524,8 @@ ChartMap map_through_charts(const MappedMesh& a_side, const MappedMesh& b_side, 
     }
   }
   result.energy_final = energy;
-  result.a_to_b = lift_vertices(a, a_mesh, a_patches, a_opt, b, b_mesh, b_side.locator, b_patches, b_ref, m.a_in_b);
-  result.b_to_a = lift_vertices(b, b_mesh, b_patches, b_ref, a, a_mesh, a_side.locator, a_patches, a_opt,
+  result.a_to_b = lift_vertices(a, a_mesh, a_patches, a_opt, b, b_mesh, b_side.locator, b_ref, m.a_in_b);
+  result.b_to_a = lift_vertices(b, b_mesh, b_patches, b_ref, a, a_mesh, a_side.locator, a_opt,
                                 locate_centroids(b_ref, a_opt));
   result.distortion_a_to_b = measure_distortion(a_mesh, result.a_to_b, b_mesh);
   result.distortion_b_to_a = measure_distortion(b_mesh, result.b_to_a, a_mesh);

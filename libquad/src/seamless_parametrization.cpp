@@ -192,18 +192,17 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
   }
 
   if (settings.corner_weight > 0) {
-    problem_.isometric_weight.assign(problem_.rest.size(), 0.0);
-    for (int p = 0; p < num_patches; ++p) {
-      const auto& loop = patch_mesh.boundary[patches_[p].layout_face];
-      std::vector<Eigen::Vector3d> corner_points;
-      for (int k : patches_[p].loop_corner) corner_points.push_back(scale * mesh.position(loop[k]));
-      const int end = p + 1 < num_patches ? first_triangle_[p + 1] : static_cast<int>(problem_.rest.size());
-      for (int t = first_triangle_[p]; t < end; ++t) {
-        const Eigen::Vector3d centroid = (problem_.rest[t][0] + problem_.rest[t][1] + problem_.rest[t][2]) / 3;
-        double d2 = std::numeric_limits<double>::infinity();
-        for (const auto& c : corner_points) d2 = std::min(d2, (c - centroid).squaredNorm());
-        problem_.isometric_weight[t] = settings.corner_weight * std::exp(-d2 / (settings.corner_radius * settings.corner_radius));
-      }
+    std::vector<std::vector<Eigen::Vector3d>> corner_points(num_patches);  // in the rest shapes' units
+    for (int p = 0; p < num_patches; ++p)
+      for (int k : patches_[p].loop_corner)
+        corner_points[p].push_back(scale * mesh.position(patch_mesh.boundary[patches_[p].layout_face][k]));
+    problem_.isometric_weight.resize(problem_.rest.size());
+    for (size_t t = 0; t < problem_.rest.size(); ++t) {
+      const Eigen::Vector3d centroid = (problem_.rest[t][0] + problem_.rest[t][1] + problem_.rest[t][2]) / 3;
+      double d2 = std::numeric_limits<double>::infinity();
+      for (const auto& c : corner_points[triangle_patch_[t]]) d2 = std::min(d2, (c - centroid).squaredNorm());
+      problem_.isometric_weight[t] =
+          settings.corner_weight * std::exp(-d2 / (settings.corner_radius * settings.corner_radius));
     }
   }
   if (problem_.num_variables > settings.max_variables) {
@@ -230,12 +229,12 @@ Eigen::Vector3d SeamlessParametrization::barycentric(int triangle, const Eigen::
   return {1 - beta - gamma, beta, gamma};
 }
 
-SurfacePoint SeamlessParametrization::surface_point(int triangle, const Eigen::Vector3d& barycentric) const {
-  Eigen::Vector3d bary = barycentric.cwiseMax(0.0);  // round-off just outside an edge
+SurfacePoint SeamlessParametrization::surface_point(const Location& location) const {
+  Eigen::Vector3d bary = location.barycentric.cwiseMax(0.0);  // round-off just outside an edge
   bary /= bary.sum();
   const embed::RefinableMesh& mesh = patch_mesh_->mesh;
   SurfacePoint p;
-  p.face = triangle_face_[triangle];
+  p.face = triangle_face_[location.triangle];
   p.barycentric = bary;
   const auto fv = mesh.face_vertices(p.face);
   for (int k = 0; k < 3; ++k) p.position += bary[k] * mesh.position(fv[k]);
@@ -246,7 +245,7 @@ SurfacePoint SeamlessParametrization::surface_point(int triangle, const Eigen::V
 std::optional<SurfacePoint> SeamlessParametrization::lift(int patch, const Eigen::Vector2d& uv, int* hint) const {
   const auto location = locate(patch, uv, hint);
   if (!location) return std::nullopt;
-  return surface_point(location->triangle, location->barycentric);
+  return surface_point(*location);
 }
 
 std::vector<double> SeamlessParametrization::reoptimize(std::vector<PlaneMetric> plane_metric,

@@ -96,6 +96,9 @@ public:
   std::optional<Location> walk(const Location& from, const Eigen::Vector2d& uv) const;
   /// The surface point at `uv` of patch `patch`'s chart (see locate).
   std::optional<SurfacePoint> lift(int patch, const Eigen::Vector2d& uv, int* hint = nullptr) const;
+  /// The surface point of a location (barycentric coordinates round-off
+  /// outside its triangle clamped onto it).
+  SurfacePoint surface_point(const Location& location) const;
 
   const DistortionProblem& problem() const { return problem_; }
   /// Whether the distortion was minimized (see SeamlessSettings::max_variables).
@@ -140,7 +143,6 @@ private:
   std::vector<std::array<int, 3>> neighbours_;
   std::vector<std::array<Motion, 3>> crossing_;
   std::vector<int> first_triangle_;  ///< per patch
-  SurfacePoint surface_point(int triangle, const Eigen::Vector3d& barycentric) const;
   Eigen::Vector3d barycentric(int triangle, const Eigen::Vector2d& uv) const;
 };
 
