@@ -12,6 +12,7 @@ add_executable(test_embed
   embed/test_read_stl_and_files.cpp
   embed/test_refinable_mesh.cpp
   embed/test_validation.cpp
+  embed/test_layout_snap.cpp
   embed/test_embedding.cpp
   embed/test_conflicts.cpp
   embed/test_embedding_file.cpp

@@ -67,6 +67,12 @@ public:
         ->excludes(flip_opt);
     app.add_flag("--fit-layout", fit_, "move and scale the layout onto the target before snapping "
                                        "(layouts modelled in another frame)");
+    app.add_option("--snap", snap_,
+                   "without --landmarks, snap to the nearest target vertex each layout vertex (vertices), its "
+                   "Catmull-Clark limit point (limit: a subdivision control mesh round the target), or whichever "
+                   "of the two lies nearer the target on average (auto)")
+        ->check(CLI::IsMember({"auto", "vertices", "limit"}))
+        ->default_val("auto");
     app.add_flag("-q,--quiet", quiet_, "print nothing but warnings and errors (no progress)");
     auto& bnb = settings_.branch_and_bound;
     auto* group = app.add_option_group("branch-and-bound", with_algorithm ? "settings of --algo bnb" : "settings of the bnb runs");
@@ -109,6 +115,9 @@ public:
                           : keep_ ? embed::OrientationPolicy::Keep
                                   : embed::OrientationPolicy::Auto;
     options.fit_layout_to_target = fit_;
+    options.snap = snap_ == "vertices" ? embed::LayoutSnap::Vertices
+                   : snap_ == "limit"  ? embed::LayoutSnap::LimitPoints
+                                       : embed::LayoutSnap::Auto;
     return options;
   }
 
@@ -139,6 +148,8 @@ public:
   /// "flip", "keep" or "auto".
   std::string orientation_name() const { return flip_ ? "flip" : keep_ ? "keep" : "auto"; }
   bool fit_layout() const { return fit_; }
+  /// "auto", "vertices" or "limit".
+  const std::string& snap_name() const { return snap_; }
 
   /// Ends the \r-updated progress line on a terminal.
   void end_progress() const {
@@ -155,7 +166,7 @@ public:
 
 private:
   std::vector<std::string> positional_;
-  std::string layout_, landmarks_, algo_ = "bnb";
+  std::string layout_, landmarks_, algo_ = "bnb", snap_ = "auto";
   bool flip_ = false, keep_ = false, fit_ = false, quiet_ = false;
   embed::EmbedSettings settings_;
   std::string priority_ = "mixed", lower_bound_ = "candidates";

@@ -85,6 +85,10 @@ Json inputs_json(const embed::ProblemOptions& options, const embed::Problem& pro
   return {{"layout", options.layout_path},
           {"target", options.target_path},
           {"landmarks", options.landmarks_path.empty() ? Json(nullptr) : Json(options.landmarks_path)},
+          // What the nearest target vertices were found for (ProblemOptions::snap).
+          {"snapped_from", !options.landmarks_path.empty() || !options.landmarks.empty() ? Json(nullptr)
+                           : problem.snapped_limit_points                              ? Json("limit points")
+                                                                                        : Json("layout vertices")},
           {"target_topology", topology_json(problem.target_topology)},
           {"layout_topology", topology_json(problem.layout_topology)}};
 }
@@ -134,6 +138,7 @@ Json embed_report(const EmbeddingCli& cli, const embed::ProblemOptions& options,
   report["settings"] = {{"algorithm", algo_name},
                         {"orientation", cli.orientation_name()},
                         {"fit_layout", cli.fit_layout()},
+                        {"snap", cli.snap_name()},
                         {"landmarks", options.landmarks_path.empty() ? "nearest target vertex" : "file"}};
   report["layout_flipped"] = problem.layout_flipped;
   report["opposed_area_fraction"] = problem.opposed_area_fraction;

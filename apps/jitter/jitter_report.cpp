@@ -111,6 +111,7 @@ apps::Json jitter_report(const apps::EmbeddingCli& cli, const embed::ProblemOpti
                         {"seed", walk.seed},
                         {"orientation", cli.orientation_name()},
                         {"fit_layout", cli.fit_layout()},
+                        {"snap", cli.snap_name()},
                         {"algorithms", names},
                         {"branch_and_bound", apps::bnb_settings_json(options.settings.branch_and_bound)}};
   report["jump_criterion"] = {

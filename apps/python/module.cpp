@@ -107,6 +107,7 @@ struct Settings {
   int threads = 0;
   std::string orientation = "auto";
   bool fit_layout = false;
+  std::string snap = "auto";  ///< "auto", "vertices" or "limit" (checked in Python)
   nb::object progress = nb::none();  ///< None or a callable taking a dict
   double progress_interval_s = 0.5;
   bool greedy_init = true;  ///< embed's --no-greedy-init when false
@@ -119,6 +120,9 @@ struct Settings {
                     : orientation == "keep" ? embed::OrientationPolicy::Keep
                                             : embed::OrientationPolicy::Auto;
     o.fit_layout_to_target = fit_layout;
+    o.snap = snap == "vertices" ? embed::LayoutSnap::Vertices
+             : snap == "limit"  ? embed::LayoutSnap::LimitPoints
+                                : embed::LayoutSnap::Auto;
     return o;
   }
 };
@@ -557,6 +561,7 @@ NB_MODULE(_core, m) {
       .def_rw("threads", &Settings::threads)
       .def_rw("orientation", &Settings::orientation)
       .def_rw("fit_layout", &Settings::fit_layout)
+      .def_rw("snap", &Settings::snap)
       .def_rw("progress", &Settings::progress, nb::for_setter(nb::arg("value").none()))
       .def_rw("progress_interval_s", &Settings::progress_interval_s)
       .def_rw("greedy_init", &Settings::greedy_init);

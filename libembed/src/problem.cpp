@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <sstream>
 
 namespace embed {
@@ -103,7 +104,20 @@ Problem make_problem(PolygonSoup target, PolygonSoup layout, const ProblemOption
     const Box target_box = bounding_box(problem.target_soup.points);
     std::vector<Eigen::Vector3d> layout_points = problem.layout_soup.points;
     if (options.fit_layout_to_target) layout_points = fit_to_target(layout_points, problem.target);
-    const SnappedLandmarks snapped = snap_landmarks(layout_points, problem.target);
+    SnappedLandmarks snapped = snap_landmarks(layout_points, problem.target);
+    if (options.snap != LayoutSnap::Vertices) {
+      // A control mesh lies off the surface it stands for (the bundled
+      // fish's up to 11% of the diagonal, its limit points at most 2%), and
+      // landmarks snapped from its vertices give patches of shapes it never
+      // had.
+      SnappedLandmarks from_limit =
+          snap_landmarks(subdivision_limit_points(problem.layout, layout_points), problem.target);
+      auto mean = [](const std::vector<double>& d) { return std::accumulate(d.begin(), d.end(), 0.0) / d.size(); };
+      if (options.snap == LayoutSnap::LimitPoints || mean(from_limit.distances) < mean(snapped.distances)) {
+        snapped = std::move(from_limit);
+        problem.snapped_limit_points = true;
+      }
+    }
     problem.landmarks = snapped.target_vertices;
     // One warning for all far moves, naming the worst few: a layout modelled
     // off the surface moves many vertices, and a page of lines helps no one.
@@ -118,7 +132,8 @@ Problem make_problem(PolygonSoup target, PolygonSoup layout, const ProblemOption
         worst += (k ? ", " : "") + std::to_string(far[k]) + " (" +
                  fixed(100 * snapped.distances[far[k]] / diagonal, 1) + "% to target vertex " +
                  std::to_string(snapped.target_vertices[far[k]]) + ")";
-      problem.warnings.push_back(std::to_string(far.size()) + " layout vertices moved more than " +
+      problem.warnings.push_back(std::to_string(far.size()) + " layout vertices" +
+                                 (problem.snapped_limit_points ? "' limit points" : "") + " moved more than " +
                                  fixed(100 * options.far_snap_fraction, 0) +
                                  "% of the target's bounding-box diagonal to their landmarks; farthest: " + worst +
                                  (far.size() > 5 ? ", ..." : ""));

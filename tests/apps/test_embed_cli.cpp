@@ -233,13 +233,14 @@ TEST_CASE("embed: without the greedy start, the lower bound is below every greed
 }
 
 TEST_CASE("embed: SIGTERM writes the best embedding so far with its bounds, marked interrupted", "[apps][interrupt]") {
-  // On the fish the gap stalls near 5%, so without a time limit only the
-  // signal ends the run. The signal waits for the staging folder: by then
-  // the handler is installed.
+  // On the fish with landmarks at the control mesh's vertices (not their
+  // limit points, where the greedy start is within 0.1%) the gap stalls
+  // near 5%, so without a time limit only the signal ends the run. The
+  // signal waits for the staging folder: by then the handler is installed.
   TempDir dir;
   const std::string out = dir.file("out");
   const std::string script = std::string(EMBED_EXE) + " " + kExample + "fish_layout.obj " + kExample +
-                             "fish.obj --time-limit inf --out " + out + " 2>" + dir.file("embed.log") +
+                             "fish.obj --snap vertices --time-limit inf --out " + out + " 2>" + dir.file("embed.log") +
                              " & pid=$!\ncd " + dir.path().string() +
                              "\nwhile ! ls -a | grep -q '^[.]out[.]tmp-'; do sleep 0.05; done\nsleep 1\n"
                              "kill -TERM $pid\nwait $pid\necho exit=$?\n";
@@ -260,6 +261,7 @@ TEST_CASE("embed: SIGTERM writes the best embedding so far with its bounds, mark
   ProblemOptions options;
   options.layout_path = kExample + "fish_layout.obj";
   options.target_path = kExample + "fish.obj";
+  options.snap = LayoutSnap::Vertices;
   const Problem problem = load_problem(options);
   const Embedding loaded = read_embedding((fs::path(out) / "embedding.txt").string(), problem.layout, problem.target);
   REQUIRE(loaded.is_complete());

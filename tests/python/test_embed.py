@@ -54,6 +54,17 @@ def test_greedy_matches_the_command_line_on_the_fish(tmp_path):
     assert e.lower_bound is None and len(e.bound_events) == 0
 
 
+def test_snap_chooses_the_points_the_command_line_does(tmp_path):
+    # The fish's control mesh lies off the surface: auto takes its limit
+    # points, and so landmarks other than its vertices'.
+    layout, target = FISH / "fish_layout.obj", FISH / "fish.obj"
+    for snap, snapped_from in (("auto", "limit points"), ("vertices", "layout vertices")):
+        report = app_report("embed", tmp_path / snap, layout, target, "--algo", "kraevoy", "--snap", snap)
+        assert report["inputs"]["snapped_from"] == snapped_from
+        assert list(le.embed(layout, target, algo="kraevoy", snap=snap).landmarks) == report["landmarks"]
+    assert le.embed(layout, target, algo="kraevoy").landmarks.tolist() != report["landmarks"]
+
+
 def test_arrays_trimesh_and_paths_give_the_same_embedding():
     layout_path, target_path = FISH / "fish_layout.obj", FISH / "fish.obj"
     from_path = le.embed(layout_path, target_path, algo="schreiner")

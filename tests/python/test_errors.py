@@ -91,6 +91,7 @@ def test_quadmesh_refuses_a_bad_edge_length_as_the_cli_does():
 
 
 def test_bad_settings_raise_value_errors():
-    for kwargs in ({"algo": "nope"}, {"gap": 2}, {"time_limit": 0}, {"threads": -1}, {"progress": 3}):
+    for kwargs in ({"algo": "nope"}, {"gap": 2}, {"time_limit": 0}, {"threads": -1}, {"progress": 3},
+                   {"snap": "corners"}):
         with pytest.raises(ValueError):
             le.embed(FISH / "fish_layout.obj", FISH / "fish.obj", **kwargs)

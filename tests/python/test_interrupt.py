@@ -13,8 +13,10 @@ import layout_embedding as le
 
 from conftest import FISH
 
-# The fish's gap takes many seconds to close, so every stop below comes
-# before the search ends on its own.
+# The fish's gap, with landmarks at the control mesh's own vertices (not
+# their limit points, where the greedy start is already within 0.1%), takes
+# many seconds to close, so every stop below comes before the search ends
+# on its own.
 FISH_ARGS = (FISH / "fish_layout.obj", FISH / "fish.obj")
 
 
@@ -38,7 +40,7 @@ def check_complete_stop(e, what):
 
 def test_a_raising_progress_callback_returns_the_greedy_incumbent():
     calls = []
-    e = le.embed(*FISH_ARGS, progress=raise_at_first_call(calls), progress_interval=0.0, threads=1)
+    e = le.embed(*FISH_ARGS, snap="vertices", progress=raise_at_first_call(calls), progress_interval=0.0, threads=1)
     assert len(calls) == 1  # asked once, never again after it raised
     assert set(calls[0]) == {"elapsed_s", "upper_bound", "lower_bound", "gap", "nodes", "queue_size"}
     assert calls[0]["lower_bound"] <= calls[0]["upper_bound"]
@@ -52,7 +54,7 @@ def test_a_stop_before_any_incumbent_says_there_is_no_embedding():
     # Without the greedy start the first batch of states completes no
     # embedding on the fish, so the callback sees no upper bound yet.
     calls = []
-    e = le.embed(*FISH_ARGS, progress=raise_at_first_call(calls), progress_interval=0.0, threads=1,
+    e = le.embed(*FISH_ARGS, snap="vertices", progress=raise_at_first_call(calls), progress_interval=0.0, threads=1,
                  greedy_init=False)
     assert len(calls) == 1 and math.isinf(calls[0]["upper_bound"])
     assert "RuntimeError" in e.interrupted
@@ -62,7 +64,7 @@ def test_a_stop_before_any_incumbent_says_there_is_no_embedding():
 
 def test_progress_reports_the_bounds():
     states = []
-    le.embed(*FISH_ARGS, progress=states.append, progress_interval=0.0, threads=1, time_limit=2)
+    le.embed(*FISH_ARGS, snap="vertices", progress=states.append, progress_interval=0.0, threads=1, time_limit=2)
     assert len(states) >= 2
     ub = [s["upper_bound"] for s in states]
     lb = [s["lower_bound"] for s in states]
@@ -88,7 +90,7 @@ def test_ctrl_c_stops_the_search_and_returns():
     sender = threading.Thread(target=lambda: searching.wait(60) and os.kill(os.getpid(), signal.SIGINT))
     sender.start()
     try:
-        e = le.embed(*FISH_ARGS, threads=1, time_limit=60,
+        e = le.embed(*FISH_ARGS, snap="vertices", threads=1, time_limit=60,
                      progress=progress, progress_interval=0.0)
     finally:
         inside[0] = False

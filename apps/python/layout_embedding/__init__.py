@@ -24,6 +24,7 @@ __all__ = [
 
 _ALGORITHMS = ("bnb", "greedy", "praun", "kraevoy", "schreiner")
 _ORIENTATIONS = ("auto", "flip", "keep")
+_SNAPS = ("auto", "vertices", "limit")
 
 
 def _faces_csr(faces, num_vertices: int, name: str):
@@ -81,11 +82,13 @@ DEFAULT_TIME_LIMIT_S = 30.0
 
 
 def _settings(landmarks, algo, time_limit, gap, threads, progress, orientation, fit_layout,
-              progress_interval=0.5, greedy_init=True):
+              progress_interval=0.5, greedy_init=True, snap="auto"):
     if algo not in _ALGORITHMS:
         raise ValueError(f"algo must be one of {', '.join(_ALGORITHMS)}, got {algo!r}")
     if orientation not in _ORIENTATIONS:
         raise ValueError(f"orientation must be one of {', '.join(_ORIENTATIONS)}, got {orientation!r}")
+    if snap not in _SNAPS:
+        raise ValueError(f"snap must be one of {', '.join(_SNAPS)}, got {snap!r}")
     if not 0 <= gap <= 1:
         raise ValueError(f"gap must be in [0, 1], got {gap}")
     if time_limit is not None and not time_limit > 0:
@@ -114,6 +117,7 @@ def _settings(landmarks, algo, time_limit, gap, threads, progress, orientation, 
     s.greedy_init = bool(greedy_init)
     s.orientation = orientation
     s.fit_layout = bool(fit_layout)
+    s.snap = snap
     return s
 
 
@@ -183,12 +187,13 @@ def _embedding(d: dict) -> Embedding:
 def embed(layout, target, landmarks=None, algo: str = "bnb", time_limit: Optional[float] = DEFAULT_TIME_LIMIT_S,
           gap: float = 0.01, threads: int = 0, progress: Optional[Callable[[dict], Any]] = None,
           orientation: str = "auto", fit_layout: bool = False, smooth: bool = False,
-          progress_interval: float = 0.5, greedy_init: bool = True) -> Embedding:
+          progress_interval: float = 0.5, greedy_init: bool = True, snap: str = "auto") -> Embedding:
     """Embeds `layout` into `target` as non-crossing shortest paths, as the
     `embed` command does.
 
-    landmarks: None (nearest target vertex per layout vertex), a landmark
-    file, or one target vertex id per layout vertex. progress: called about
+    landmarks: None (nearest target vertex per layout vertex, or per limit
+    point: snap, as embed's --snap), a landmark file, or one target vertex
+    id per layout vertex. progress: called about
     `progress_interval` seconds during branch-and-bound with a dict (elapsed_s, upper_bound,
     lower_bound, gap, nodes, queue_size); if it raises, or on Ctrl-C, the
     search stops and the best embedding so far is returned. greedy_init:
@@ -196,7 +201,7 @@ def embed(layout, target, landmarks=None, algo: str = "bnb", time_limit: Optiona
     --no-greedy-init).
     """
     s = _settings(landmarks, algo, time_limit, gap, threads, progress, orientation, fit_layout,
-                  progress_interval, greedy_init)
+                  progress_interval, greedy_init, snap)
     return _embedding(_core.embed(_mesh(layout, "<layout array>"), _mesh(target, "<target array>"), s,
                                   bool(smooth)))
 
@@ -204,7 +209,7 @@ def embed(layout, target, landmarks=None, algo: str = "bnb", time_limit: Optiona
 def quadmesh(layout, target, landmarks=None, algo: str = "bnb", time_limit: Optional[float] = DEFAULT_TIME_LIMIT_S,
              gap: float = 0.01, threads: int = 0, progress=None, orientation: str = "auto",
              fit_layout: bool = False, edge_length: Optional[float] = None, faces: Optional[int] = None,
-             smooth: bool = True, relax: bool = True) -> QuadMesh:
+             smooth: bool = True, relax: bool = True, snap: str = "auto") -> QuadMesh:
     """Quad-remeshes `target` along the embedded `layout`, as the `quadmesh`
     command does. edge_length (model units; default the target's mean edge
     length) or faces (approximate quad count) set the resolution."""
@@ -214,7 +219,7 @@ def quadmesh(layout, target, landmarks=None, algo: str = "bnb", time_limit: Opti
         raise InputError(f"edge_length must be a positive length, got {edge_length}")
     if faces is not None and not faces > 0:
         raise InputError(f"faces must be a positive count, got {faces}")
-    s = _settings(landmarks, algo, time_limit, gap, threads, progress, orientation, fit_layout)
+    s = _settings(landmarks, algo, time_limit, gap, threads, progress, orientation, fit_layout, snap=snap)
     d = _core.quadmesh(_mesh(layout, "<layout array>"), _mesh(target, "<target array>"), s, float(edge_length or 0),
                        int(faces or 0), bool(smooth), bool(relax))
     return QuadMesh(**d)

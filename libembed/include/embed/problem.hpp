@@ -17,6 +17,14 @@ enum class OrientationPolicy {
   Keep,  ///< never reverse it
 };
 
+/// Which point of a layout vertex is snapped to the nearest target vertex
+/// when no landmarks are given.
+enum class LayoutSnap {
+  Auto,         ///< whichever of the two below lies nearer the target on average
+  Vertices,     ///< the layout vertex itself (a layout drawn on the surface)
+  LimitPoints,  ///< its Catmull-Clark limit point (a subdivision control mesh round the target)
+};
+
 struct ProblemOptions {
   std::string target_path;
   std::string layout_path;
@@ -28,6 +36,7 @@ struct ProblemOptions {
   /// Before snapping, move and scale the layout so that its bounding box has
   /// the target's centre and diagonal (for layouts made in another frame).
   bool fit_layout_to_target = false;
+  LayoutSnap snap = LayoutSnap::Auto;
   /// Auto flips when at least this fraction of the layout's face area
   /// (placed at the landmarks) faces against the target normals.
   double flip_area_fraction = 0.8;
@@ -45,6 +54,9 @@ struct Problem {
   LayoutMesh layout;
   std::vector<int> landmarks;  ///< target vertex per layout vertex
   bool layout_flipped = false;
+  /// Whether the landmarks were snapped from the layout's limit points
+  /// (ProblemOptions::snap), not from its vertices or a landmark file.
+  bool snapped_limit_points = false;
   /// Fraction of layout face area (at the landmarks) facing against the
   /// target normals, as given in the file (before any flip).
   double opposed_area_fraction = 0;
