@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   }
 
   std::vector<bench::Case> cases;
-  for (auto& c : bench::suite(data))
+  for (auto& c : bench::suite(data, mode == "quad"))
     if (filter.empty() || c.name.find(filter) != std::string::npos) cases.push_back(std::move(c));
   if (cases.empty() && mode != "map") {
     std::cerr << "error: no case of the suite matches --filter '" << filter << "'\n";

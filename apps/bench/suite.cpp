@@ -11,8 +11,9 @@
 namespace bench {
 
 embed::Problem from_files(const std::string& target, const std::string& layout, const std::string& landmarks,
-                          bool fit) {
+                          bool fit, bool drop_valence_two) {
   embed::ProblemOptions o;
+  o.drop_valence_two = drop_valence_two;
   o.target_path = target;
   o.layout_path = layout;
   o.landmarks_path = landmarks;
@@ -38,7 +39,7 @@ embed::Problem sphere_cube(int frequency, std::uint64_t seed) {
   return p;
 }
 
-std::vector<Case> suite(const std::string& data) {
+std::vector<Case> suite(const std::string& data, bool for_quads) {
   const std::string alexh = data + "/github-7-AlexH-layout-embedding-optimization/data/";
   const std::string oded = data + "/github-odedstein-meshes/objects/";
   const std::string synth = data + "/synthetic/";
@@ -50,7 +51,7 @@ std::vector<Case> suite(const std::string& data) {
   auto file_case = [&](const std::string& name, const std::string& t, const std::string& l, const std::string& lm,
                        bool fit) {
     if (!std::filesystem::exists(t)) return;
-    cases.push_back({name, [=] { return from_files(t, l, lm, fit); }});
+    cases.push_back({name, [=] { return from_files(t, l, lm, fit, for_quads); }});
   };
   file_case("alexh-cube", alexh + "Cube/cube.obj", alexh + "Cube/cube_layout.obj", "", false);
   file_case("alexh-spot", alexh + "Spot/spot.obj", alexh + "Spot/spot_layout.obj", "", false);

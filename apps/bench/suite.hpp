@@ -17,16 +17,18 @@ struct Case {
   std::function<embed::Problem()> load;
 };
 
-/// A problem from files, as `embed` loads it.
+/// A problem from files, as `embed` loads it (`quadmesh` with drop_valence_two).
 embed::Problem from_files(const std::string& target, const std::string& layout, const std::string& landmarks,
-                          bool fit);
+                          bool fit, bool drop_valence_two = false);
 
 /// Cube layout on an icosphere (20 frequency^2 faces) with seeded random landmarks; the
 /// layout orientation is chosen as load_problem would.
 embed::Problem sphere_cube(int frequency, std::uint64_t seed);
 
-/// Every case, in the order the tables list them; `data` is the shared data folder.
-std::vector<Case> suite(const std::string& data);
+/// Every case, in the order the tables list them; `data` is the shared data
+/// folder. `for_quads`: the layouts as `quadmesh` reads them (without their
+/// valence-2 vertices).
+std::vector<Case> suite(const std::string& data, bool for_quads = false);
 
 /// Two models with one layout, for the map mode.
 struct MapPair {

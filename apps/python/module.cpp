@@ -108,6 +108,7 @@ struct Settings {
   std::string orientation = "auto";
   bool fit_layout = false;
   std::string snap = "auto";  ///< "auto", "vertices" or "limit" (checked in Python)
+  bool drop_valence_two = false;  ///< quadmesh's default
   nb::object progress = nb::none();  ///< None or a callable taking a dict
   double progress_interval_s = 0.5;
   bool greedy_init = true;  ///< embed's --no-greedy-init when false
@@ -123,6 +124,7 @@ struct Settings {
     o.snap = snap == "vertices" ? embed::LayoutSnap::Vertices
              : snap == "limit"  ? embed::LayoutSnap::LimitPoints
                                 : embed::LayoutSnap::Auto;
+    o.drop_valence_two = drop_valence_two;
     return o;
   }
 };
@@ -562,6 +564,7 @@ NB_MODULE(_core, m) {
       .def_rw("orientation", &Settings::orientation)
       .def_rw("fit_layout", &Settings::fit_layout)
       .def_rw("snap", &Settings::snap)
+      .def_rw("drop_valence_two", &Settings::drop_valence_two)
       .def_rw("progress", &Settings::progress, nb::for_setter(nb::arg("value").none()))
       .def_rw("progress_interval_s", &Settings::progress_interval_s)
       .def_rw("greedy_init", &Settings::greedy_init);

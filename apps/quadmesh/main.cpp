@@ -23,7 +23,8 @@ const char* kDescription = R"(Quad-remesh a triangle mesh along an embedded layo
 
 The layout (a polygon mesh whose vertices are landmarks) is embedded into the
 target as non-crossing shortest paths (as `embed` does; branch-and-bound by
-default), then the paths are smoothed (Praun 2001: each re-traced through the
+default), without its vertices of valence 2 (--keep-valence-2 keeps them),
+then the paths are smoothed (Praun 2001: each re-traced through the
 middle of its two patches, same homotopy class; --no-smooth keeps them).
 Each patch gets an a x b rectangle and all patches are parametrized together
 and seamlessly: the layout edges may move across the surface, no triangle
@@ -82,6 +83,10 @@ int main(int argc, char** argv) {
   app.add_flag("--no-smooth", no_smooth, "keep the shortest paths (default: smooth them first, Praun 2001)");
   bool no_relax = false;
   app.add_flag("--no-relax", no_relax, "skip the final relaxation of the points around poor quads");
+  bool keep_valence_two = false;
+  app.add_flag("--keep-valence-2", keep_valence_two,
+               "keep the layout's vertices with two edges as landmarks (default: drop them, their two edges "
+               "become one)");
   app.add_option("--smooth-rounds", smoothing.rounds, "passes over all edges when smoothing")
       ->check(CLI::Range(1, 100))
       ->default_val(3);
@@ -105,8 +110,9 @@ int main(int argc, char** argv) {
     std::cerr << "error: --faces must be a positive count, got " << quad_options.faces << '\n';
     return kInvalidInput;
   }
-  const std::optional<embed::ProblemOptions> options = cli.problem_options();
+  std::optional<embed::ProblemOptions> options = cli.problem_options();
   if (!options) return kUsage;
+  options->drop_valence_two = !keep_valence_two;
   const embed::EmbedSettings settings = cli.embed_settings(&interrupted);
   auto stage = [&](const std::string& what, double seconds) {
     if (!cli.quiet()) std::cerr << "[quadmesh] " << what << " (" << seconds << " s)\n";

@@ -4,6 +4,7 @@
 #include "embed/polygon_soup.hpp"
 
 #include <algorithm>
+#include <map>
 
 namespace embed {
 
@@ -57,6 +58,39 @@ std::vector<Eigen::Vector3d> subdivision_limit_points(const LayoutMesh& layout,
     limit[v.idx()] = (n * n * vertex_point + 4 * edge_point_sum + face_sum) / (n * (n + 5));
   }
   return limit;
+}
+
+PolygonSoup without_valence_two(const PolygonSoup& soup, std::vector<int>& kept) {
+  // Per vertex: its distinct neighbours, and whether an edge there has only one face.
+  std::map<std::pair<int, int>, int> edge_faces;
+  for (const auto& f : soup.faces)
+    for (size_t k = 0; k < f.size(); ++k) ++edge_faces[std::minmax(f[k], f[(k + 1) % f.size()])];
+  std::vector<int> valence(soup.points.size(), 0);
+  std::vector<char> on_boundary(soup.points.size(), 0);
+  for (const auto& [edge, faces] : edge_faces) {
+    ++valence[edge.first], ++valence[edge.second];
+    if (faces == 1) on_boundary[edge.first] = on_boundary[edge.second] = 1;
+  }
+  std::vector<int> new_index(soup.points.size(), -1);
+  PolygonSoup out;
+  out.source = soup.source;
+  kept.clear();
+  for (size_t v = 0; v < soup.points.size(); ++v)
+    if (valence[v] != 2 || on_boundary[v]) {
+      new_index[v] = static_cast<int>(kept.size());
+      kept.push_back(static_cast<int>(v));
+      out.points.push_back(soup.points[v]);
+    }
+  for (size_t f = 0; f < soup.faces.size(); ++f) {
+    std::vector<int> corners;
+    for (int v : soup.faces[f])
+      if (new_index[v] >= 0) corners.push_back(new_index[v]);
+    if (corners.size() < 3)
+      throw InputError(soup.source + ": layout: face " + std::to_string(f) + " keeps " +
+                       std::to_string(corners.size()) + " corners without its valence-2 vertices");
+    out.faces.push_back(std::move(corners));
+  }
+  return out;
 }
 
 PolygonSoup reversed(const PolygonSoup& soup) {

@@ -69,6 +69,19 @@ Problem make_problem(PolygonSoup target, PolygonSoup layout, const ProblemOption
   problem.target_topology = validate_target(problem.target_soup);
   problem.layout_soup = std::move(layout);
   problem.layout_topology = validate_layout(problem.layout_soup);
+  const int num_file_vertices = static_cast<int>(problem.layout_soup.points.size());
+  std::vector<int> vertex_in_file(num_file_vertices);  // per layout vertex as used
+  std::iota(vertex_in_file.begin(), vertex_in_file.end(), 0);
+  if (options.drop_valence_two) {
+    problem.layout_soup = without_valence_two(problem.layout_soup, vertex_in_file);
+    problem.layout_topology = validate_layout(problem.layout_soup);
+  }
+  // Landmarks given per vertex of the file: those of the vertices kept.
+  auto kept_only = [&](std::vector<int> per_file_vertex) {
+    std::vector<int> kept;
+    for (int v : vertex_in_file) kept.push_back(per_file_vertex[v]);
+    return kept;
+  };
   const std::string& layout_name = problem.layout_soup.source;
   const std::string& target_name = problem.target_soup.source;
 
@@ -92,13 +105,13 @@ Problem make_problem(PolygonSoup target, PolygonSoup layout, const ProblemOption
                      std::to_string(problem.target.num_vertices()));
 
   if (!options.landmarks_path.empty()) {
-    problem.landmarks = read_landmark_file(options.landmarks_path, num_layout_vertices,
-                                           problem.target.num_vertices());
+    problem.landmarks =
+        kept_only(read_landmark_file(options.landmarks_path, num_file_vertices, problem.target.num_vertices()));
     check_landmarks(problem.landmarks, problem.target, options.landmarks_path);
   } else if (!options.landmarks.empty()) {
     const std::string source = "landmarks";
-    check_landmark_ids(options.landmarks, num_layout_vertices, problem.target.num_vertices(), source);
-    problem.landmarks = options.landmarks;
+    check_landmark_ids(options.landmarks, num_file_vertices, problem.target.num_vertices(), source);
+    problem.landmarks = kept_only(options.landmarks);
     check_landmarks(problem.landmarks, problem.target, source);
   } else {
     const Box target_box = bounding_box(problem.target_soup.points);
@@ -129,7 +142,7 @@ Problem make_problem(PolygonSoup target, PolygonSoup layout, const ProblemOption
     if (!far.empty()) {
       std::string worst;
       for (size_t k = 0; k < std::min<size_t>(far.size(), 5); ++k)
-        worst += (k ? ", " : "") + std::to_string(far[k]) + " (" +
+        worst += (k ? ", " : "") + std::to_string(vertex_in_file[far[k]]) + " (" +
                  fixed(100 * snapped.distances[far[k]] / diagonal, 1) + "% to target vertex " +
                  std::to_string(snapped.target_vertices[far[k]]) + ")";
       problem.warnings.push_back(std::to_string(far.size()) + " layout vertices" +

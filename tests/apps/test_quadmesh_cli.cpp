@@ -108,6 +108,30 @@ TEST_CASE("quadmesh: the bundled fish gives a closed quad mesh, its quads kept w
   REQUIRE(triangles == 2 * faces.size());
 }
 
+TEST_CASE("quadmesh: a layout's valence-2 vertices are dropped unless kept", "[apps]") {
+  // The cube with a vertex at every edge's middle: dropped, it is the cube
+  // (6 x 6 quads per face at 0.2, as below); kept, they are 12 more
+  // landmarks on the same six patches.
+  TempDir dir;
+  const std::string sphere = write_obj(dir.file("sphere.obj"), shapes::icosphere(8));
+  const std::string octagons = write_obj(dir.file("octagons.obj"), octagon_cube());
+  const auto r = run("--layout " + octagons + " " + sphere + " --edge-length 0.2 --out " + dir.file("a"), dir);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto report = read_report(dir.file("a"));
+  REQUIRE(report["inputs"]["layout_topology"]["vertices"] == 8);
+  REQUIRE(report["quad_count"] == 6 * 36);
+  REQUIRE(report["irregular_vertices"] == nlohmann::json{{"3", 8}});
+  const auto k = run("--layout " + octagons + " " + sphere + " --edge-length 0.2 --keep-valence-2 --out " +
+                         dir.file("b"), dir);
+  INFO(k.output);
+  REQUIRE(k.exit_code == 0);
+  const auto kept = read_report(dir.file("b"));
+  REQUIRE(kept["inputs"]["layout_topology"]["vertices"] == 20);
+  REQUIRE(kept["patch_count"] == 6);
+  REQUIRE(kept["irregular_vertices"] == nlohmann::json{{"3", 8}});
+}
+
 TEST_CASE("quadmesh: cube layout on a sphere, --faces and --edge-length", "[apps]") {
   TempDir dir;
   const std::string sphere = write_obj(dir.file("sphere.obj"), shapes::icosphere(8));

@@ -3,12 +3,15 @@
 #include "embed/layout.hpp"
 #include "embed/problem.hpp"
 #include "embed/shapes.hpp"
+#include "test_util.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <map>
 #include <set>
 
 using namespace embed;
+using embed::testing::octagon_cube;
 
 namespace {
 
@@ -125,4 +128,53 @@ TEST_CASE("make_problem: a control mesh off the surface snaps its limit points",
   REQUIRE_FALSE(drawn.snapped_limit_points);
   options.snap = LayoutSnap::LimitPoints;
   REQUIRE(make_problem(sphere, on_surface, options).snapped_limit_points);
+}
+
+
+TEST_CASE("without_valence_two: edge midpoints leave, corners and boundary vertices stay", "[layout]") {
+  std::vector<int> kept;
+  const PolygonSoup cube = without_valence_two(octagon_cube(), kept);
+  REQUIRE(kept == std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7});
+  REQUIRE(cube.faces == shapes::cube_layout().faces);
+  REQUIRE(cube.points == shapes::cube_layout().points);
+
+  // A disk's corners have two edges too, but they shape its boundary.
+  PolygonSoup disk;
+  disk.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  disk.faces = {{0, 1, 2, 3}};
+  REQUIRE(without_valence_two(disk, kept).faces == disk.faces);
+  REQUIRE(kept.size() == 4);
+
+  // Two triangles glued along all three edges: nothing would be left.
+  PolygonSoup pillow;
+  pillow.source = "pillow.obj";
+  pillow.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  pillow.faces = {{0, 1, 2}, {0, 2, 1}};
+  REQUIRE_THROWS_WITH(without_valence_two(pillow, kept),
+                      Catch::Matchers::Contains("pillow.obj") && Catch::Matchers::Contains("face 0"));
+}
+
+TEST_CASE("make_problem: dropped valence-2 vertices skip their landmarks", "[layout][validation]") {
+  PolygonSoup sphere = shapes::icosphere(12);
+  sphere.source = "sphere.obj";
+  const PolygonSoup octagons = octagon_cube();
+  // One landmark per vertex of the file, each its nearest sphere vertex.
+  std::vector<int> per_file_vertex;
+  for (const auto& q : octagons.points) {
+    int best = 0;
+    for (int v = 0; v < static_cast<int>(sphere.points.size()); ++v)
+      if ((sphere.points[v] - q).norm() < (sphere.points[best] - q).norm()) best = v;
+    per_file_vertex.push_back(best);
+  }
+  ProblemOptions options;
+  options.landmarks = per_file_vertex;
+  options.drop_valence_two = true;
+  const Problem dropped = make_problem(sphere, octagons, options);
+  REQUIRE(dropped.layout.n_vertices() == 8);
+  REQUIRE(dropped.layout.n_faces() == 6);
+  REQUIRE(dropped.landmarks == std::vector<int>(per_file_vertex.begin(), per_file_vertex.begin() + 8));
+  options.drop_valence_two = false;
+  const Problem kept = make_problem(sphere, octagons, options);
+  REQUIRE(kept.layout.n_vertices() == 20);
+  REQUIRE(kept.landmarks == per_file_vertex);
 }

@@ -1,12 +1,14 @@
 #pragma once
 // Small helpers shared by the tests: temporary files and soups on disk.
 #include "embed/polygon_soup.hpp"
+#include "embed/shapes.hpp"
 
 #include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -75,6 +77,31 @@ inline PolygonSoup grid_disk_layout() {
   for (int j = 0; j < 2; ++j)
     for (int i = 0; i < 2; ++i) layout.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
   return layout;
+}
+
+/// The cube layout with a vertex of valence 2 at the middle of every edge
+/// (octagons), all vertices on the unit sphere.
+inline PolygonSoup octagon_cube() {
+  const PolygonSoup cube = shapes::cube_layout();
+  PolygonSoup s;
+  s.source = "octagons.obj";
+  s.points = cube.points;
+  std::map<std::pair<int, int>, int> middle;
+  for (const auto& f : cube.faces) {
+    std::vector<int> octagon;
+    for (size_t k = 0; k < f.size(); ++k) {
+      const int a = f[k], b = f[(k + 1) % f.size()];
+      const auto key = std::minmax(a, b);
+      if (!middle.count(key)) {
+        middle[key] = static_cast<int>(s.points.size());
+        s.points.push_back((cube.points[a] + cube.points[b]).normalized());
+      }
+      octagon.push_back(a);
+      octagon.push_back(middle[key]);
+    }
+    s.faces.push_back(octagon);
+  }
+  return s;
 }
 
 /// Path of a file in ../shared/data. Throws (the test fails) when it is not

@@ -59,3 +59,32 @@ def test_faces_sets_the_resolution(hand_quads):
     assert coarse.smoothing is None
     assert len(coarse.quads) < len(hand_quads.quads)
     assert 0.5 * 800 < len(coarse.quads) < 2 * 800
+
+
+def test_valence_two_vertices_are_dropped_unless_kept():
+    # A cube layout with a vertex at every edge's middle, on a sphere: as
+    # the command line does, quadmesh drops those 12 (the cube's 8 corners
+    # become its valence-3 vertices) unless asked to keep them.
+    from conftest import SPHERE
+    corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float) / np.sqrt(3)
+    quads = [[0, 1, 3, 2], [4, 6, 7, 5], [0, 4, 5, 1], [2, 3, 7, 6], [0, 2, 6, 4], [1, 5, 7, 3]]
+    points, middle, octagons = list(corners), {}, []
+    for q in quads:
+        octagon = []
+        for a, b in zip(q, q[1:] + q[:1]):
+            key = (min(a, b), max(a, b))
+            if key not in middle:
+                middle[key] = len(points)
+                m = corners[a] + corners[b]
+                points.append(m / np.linalg.norm(m))
+            octagon += [a, middle[key]]
+        octagons.append(octagon)
+    layout = (np.array(points), octagons)
+    target = SPHERE / "target.obj"
+    dropped = le.quadmesh(layout, target, algo="kraevoy")
+    kept = le.quadmesh(layout, target, algo="kraevoy", keep_valence_2=True)
+    assert len(dropped.embedding["landmarks"]) == 8 and len(kept.embedding["landmarks"]) == 20
+    assert len(dropped.embedding["insertion_sequence"]) == 12 and len(kept.embedding["insertion_sequence"]) == 24
+    for q in (dropped, kept):
+        assert q.quality["patch_count"] == 6
+        assert q.quality["irregular_vertices"] == {"3": 8}

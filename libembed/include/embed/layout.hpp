@@ -26,6 +26,13 @@ LayoutMesh make_layout_mesh(const PolygonSoup& soup);
 std::vector<Eigen::Vector3d> subdivision_limit_points(const LayoutMesh& layout,
                                                       const std::vector<Eigen::Vector3d>& points);
 
+/// The layout without its interior vertices of valence 2, which only shape
+/// an edge (the Bunny's twenty-gons: quads with four such vertices per
+/// side): each leaves its two faces, whose two edges there become one.
+/// `kept`: the remaining vertices' indices in `soup`, in order.
+/// @throw InputError naming the face if that leaves a face fewer than 3 corners.
+PolygonSoup without_valence_two(const PolygonSoup& soup, std::vector<int>& kept);
+
 /// The same polygons with reversed orientation.
 PolygonSoup reversed(const PolygonSoup& soup);
 

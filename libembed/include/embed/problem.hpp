@@ -37,6 +37,12 @@ struct ProblemOptions {
   /// the target's centre and diagonal (for layouts made in another frame).
   bool fit_layout_to_target = false;
   LayoutSnap snap = LayoutSnap::Auto;
+  /// Drop the layout's interior vertices of valence 2 before anything else
+  /// (without_valence_two): for quad meshing, where they do not change the
+  /// patches but, as landmarks, pin the paths through them. A landmark file
+  /// still gives one line per vertex of the file; those of dropped vertices
+  /// are skipped.
+  bool drop_valence_two = false;
   /// Auto flips when at least this fraction of the layout's face area
   /// (placed at the landmarks) faces against the target normals.
   double flip_area_fraction = 0.8;
@@ -47,7 +53,7 @@ struct ProblemOptions {
 
 struct Problem {
   PolygonSoup target_soup;
-  PolygonSoup layout_soup;  ///< as used, i.e. after a flip
+  PolygonSoup layout_soup;  ///< as used, i.e. after a flip and without dropped vertices
   SurfaceTopology target_topology;
   SurfaceTopology layout_topology;
   RefinableMesh target;
