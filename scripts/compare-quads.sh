@@ -60,6 +60,7 @@ done
 alex=$data/github-7-AlexH-layout-embedding-optimization/data
 run_case Cube "$alex/Cube/cube.obj" --layout "$alex/Cube/cube_layout.obj"
 run_case Spot "$alex/Spot/spot.obj" --layout "$alex/Spot/spot_layout.obj"
+run_case Bunny "$alex/Bunny/bunny.obj" --layout "$alex/Bunny/bunny_layout.obj" --fit-layout
 objects=$data/github-odedstein-meshes/objects
 run_case fish examples/fish/fish.obj --layout examples/fish/fish_layout.obj
 run_case spot-control "$objects/spot/spot.obj" --layout "$objects/spot/spot_control_mesh.obj"
