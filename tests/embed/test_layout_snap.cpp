@@ -11,7 +11,7 @@
 #include <set>
 
 using namespace embed;
-using embed::testing::octagon_cube;
+using namespace embed::testing;
 
 namespace {
 
@@ -97,17 +97,10 @@ TEST_CASE("make_problem: a control mesh off the surface snaps its limit points",
   cage.source = "cage.obj";
   PolygonSoup sphere = shapes::icosphere(12);
   sphere.source = "sphere.obj";
-  auto nearest = [&](const Eigen::Vector3d& q) {
-    int best = 0;
-    for (int v = 0; v < static_cast<int>(sphere.points.size()); ++v)
-      if ((sphere.points[v] - q).norm() < (sphere.points[best] - q).norm()) best = v;
-    return best;
-  };
-  std::vector<int> from_limits, from_vertices;
-  for (int v = 0; v < 4; ++v) {
-    from_limits.push_back(nearest(on_sphere[v]));
-    from_vertices.push_back(nearest(cage.points[v]));
-  }
+  PolygonSoup limit_points;
+  limit_points.points = on_sphere;
+  const std::vector<int> from_limits = nearest_vertices(sphere, limit_points);
+  const std::vector<int> from_vertices = nearest_vertices(sphere, cage);
   REQUIRE(from_limits != from_vertices);
 
   ProblemOptions options;
@@ -159,13 +152,7 @@ TEST_CASE("make_problem: dropped valence-2 vertices skip their landmarks", "[lay
   sphere.source = "sphere.obj";
   const PolygonSoup octagons = octagon_cube();
   // One landmark per vertex of the file, each its nearest sphere vertex.
-  std::vector<int> per_file_vertex;
-  for (const auto& q : octagons.points) {
-    int best = 0;
-    for (int v = 0; v < static_cast<int>(sphere.points.size()); ++v)
-      if ((sphere.points[v] - q).norm() < (sphere.points[best] - q).norm()) best = v;
-    per_file_vertex.push_back(best);
-  }
+  const std::vector<int> per_file_vertex = nearest_vertices(sphere, octagons);
   ProblemOptions options;
   options.landmarks = per_file_vertex;
   options.drop_valence_two = true;
