@@ -437,6 +437,67 @@ Distortion measure_distortion(const embed::RefinableMesh& source, const VertexMa
 
 namespace {
 
+/// Optimizes `moving` for the composed map into `fixed` (its energy per
+/// area of `moving`'s model): rounds of one Newton step each on a model of
+/// `fixed`'s metric under `moving`'s triangles, read again after the step
+/// where the triangles went. First the metric held still, whose steps are
+/// long but overshoot once the triangles move across the metric; then the
+/// metric moving with each triangle to first order, whose gradient is that
+/// of the true energy. A step whose true energy is not lower is halved back
+/// towards its start (the step's injective line search keeps that segment
+/// injective); when halving does not help, the phase ends, and so it does
+/// when a round gains less than `relative_tolerance` of the energy.
+struct Rounds {
+  int rounds = 0;
+  double energy_start = 0, energy_final = 0;
+  std::vector<Chart::Location> located;  ///< `moving`'s centroids in `fixed`
+};
+Rounds optimize_against(Chart& moving, const Chart& fixed, const quad::PatchMesh& fixed_patches, int max_rounds,
+                        const std::function<void(const std::string&)>& say, double relative_tolerance) {
+  Rounds r;
+  const auto fixed_metric = corner_metrics(fixed, fixed_patches);
+  r.located = locate_centroids(moving, fixed);
+  double energy = composed_energy(moving, metric_under(moving, fixed, fixed_metric, r.located, false));
+  r.energy_start = energy;
+  quad::DistortionSettings step_settings = kMapEnergy;
+  step_settings.max_iterations = 1;
+  for (const bool follow : {false, true}) {
+    while (r.rounds < max_rounds) {
+      const std::vector<Eigen::Vector2d> before = moving.variables();
+      moving.reoptimize(metric_under(moving, fixed, fixed_metric, r.located, follow), step_settings);
+      const std::vector<Eigen::Vector2d> after = moving.variables();
+      double gain = 0, fraction = 1;
+      for (int halving = 0; halving < 6 && !(gain > 0); ++halving, fraction /= 2) {
+        if (halving > 0) {
+          std::vector<Eigen::Vector2d> x = before;
+          for (size_t i = 0; i < x.size(); ++i) x[i] += fraction * (after[i] - before[i]);
+          try {
+            moving.set_variables(std::move(x));
+          } catch (const std::invalid_argument&) {
+            continue;  // a nearly flat triangle inverted by round-off: try a shorter step
+          }
+        }
+        std::vector<Chart::Location> moved = locate_centroids(moving, fixed);
+        const double moved_energy = composed_energy(moving, metric_under(moving, fixed, fixed_metric, moved, false));
+        if (moved_energy < energy) {
+          gain = energy - moved_energy;
+          energy = moved_energy;
+          r.located = std::move(moved);
+        }
+      }
+      if (!(gain > 0)) {
+        moving.set_variables(before);
+        break;
+      }
+      ++r.rounds;
+      if (r.rounds % 10 == 0) say("map: round " + std::to_string(r.rounds) + ", energy " + std::to_string(energy));
+      if (gain < relative_tolerance * energy) break;
+    }
+  }
+  r.energy_final = energy;
+  return r;
+}
+
 /// One map through the two charts: both made with `chart_iterations`, then
 /// A's optimized for the composed map in up to `max_rounds` rounds.
 struct ChartMap {
@@ -475,53 +536,22 @@ ChartMap map_through_charts(const MappedMesh& a_side, const MappedMesh& b_side, 
   const Chart& b_ref = m.b_chart;
   CrossParameterization& result = m.map;
 
-  // Rounds of one Newton step each on a model of B's metric under A's
-  // triangles, read again after the step where the triangles went. First
-  // the metric held still, whose steps are long but overshoot once the
-  // triangles move across B's metric; then the metric moving with each
-  // triangle to first order, whose gradient is that of the true energy. A
-  // step whose true energy is not lower is halved back towards its start
-  // (the step's injective line search keeps that segment injective); when
-  // halving does not help, the phase ends.
-  const auto b_metric = corner_metrics(b_ref, b_patches);
-  m.a_in_b = locate_centroids(a_opt, b_ref);
-  double energy = composed_energy(a_opt, metric_under(a_opt, b_ref, b_metric, m.a_in_b, false));
-  result.energy_start = energy;
-  quad::DistortionSettings step_settings = kMapEnergy;
-  step_settings.max_iterations = 1;
-  for (const bool moving : {false, true}) {
-    while (result.rounds < max_rounds) {
-      const std::vector<Eigen::Vector2d> before = a_opt.variables();
-      a_opt.reoptimize(metric_under(a_opt, b_ref, b_metric, m.a_in_b, moving), step_settings);
-      const std::vector<Eigen::Vector2d> after = a_opt.variables();
-      double gain = 0, fraction = 1;
-      for (int halving = 0; halving < 6 && !(gain > 0); ++halving, fraction /= 2) {
-        if (halving > 0) {
-          std::vector<Eigen::Vector2d> x = before;
-          for (size_t i = 0; i < x.size(); ++i) x[i] += fraction * (after[i] - before[i]);
-          try {
-            a_opt.set_variables(std::move(x));
-          } catch (const std::invalid_argument&) {
-            continue;  // a nearly flat triangle inverted by round-off: try a shorter step
-          }
-        }
-        std::vector<Chart::Location> moved_in_b = locate_centroids(a_opt, b_ref);
-        const double moved_energy = composed_energy(a_opt, metric_under(a_opt, b_ref, b_metric, moved_in_b, false));
-        if (moved_energy < energy) {
-          gain = energy - moved_energy;
-          energy = moved_energy;
-          m.a_in_b = std::move(moved_in_b);
-        }
-      }
-      if (!(gain > 0)) {
-        a_opt.set_variables(before);
-        break;
-      }
-      ++result.rounds;
-      if (result.rounds % 10 == 0)
-        say("map: round " + std::to_string(result.rounds) + ", energy " + std::to_string(energy));
-      if (gain < settings.relative_tolerance * energy) break;
-    }
+  const Rounds a_rounds = optimize_against(a_opt, m.b_chart, b_patches, max_rounds, say, settings.relative_tolerance);
+  result.energy_start = a_rounds.energy_start;
+  result.rounds = a_rounds.rounds;
+  double energy = a_rounds.energy_final;
+  m.a_in_b = a_rounds.located;
+  if (max_rounds > 0) {
+    // A's chart sees B's metric at its own triangles only, while the map
+    // B -> A is measured on B's triangles: B's chart then follows A's
+    // (on cat/horse 39 -> 29 flipped triangles, max conformal ratio 143 ->
+    // 51, docs/BENCHMARKS.md).
+    const Rounds b_rounds = optimize_against(m.b_chart, a_opt, a_patches, max_rounds, say, settings.relative_tolerance);
+    say("map: B's chart against A's, energy " + std::to_string(b_rounds.energy_start) + " -> " +
+        std::to_string(b_rounds.energy_final) + " in " + std::to_string(b_rounds.rounds) + " rounds");
+    result.rounds += b_rounds.rounds;
+    m.a_in_b = locate_centroids(a_opt, b_ref);
+    energy = composed_energy(a_opt, metric_under(a_opt, b_ref, corner_metrics(b_ref, b_patches), m.a_in_b, false));
   }
   result.energy_final = energy;
   result.a_to_b = lift_vertices(a, a_mesh, a_patches, a_opt, b, b_mesh, b_side.locator, b_ref, m.a_in_b);

@@ -9,8 +9,9 @@
 // the embedded paths free to move across the surface, no triangle ever
 // inverting), and a point of A goes to the point of B with the same domain
 // coordinates. Then A's chart is optimized for the distortion of the
-// composed map A -> B itself, measured through B's chart, with both charts
-// kept injective; the map is therefore a bijection between the surfaces as
+// composed map A -> B itself, measured through B's chart, and after it B's
+// chart for the map B -> A through A's, both charts kept injective; the
+// map is therefore a bijection between the surfaces as
 // long as the charts are, and landmarks map exactly onto landmarks. Of that
 // map and the one through the two charts' Tutte starts (each patch onto its
 // polygon, sides by arc length), the one with fewer flipped triangles is
@@ -79,10 +80,10 @@ struct Overlay {
 
 struct MapSettings {
   /// Most rounds (one Newton step each) of optimizing A's chart for the
-  /// composed map; 0: only the Tutte charts' map.
+  /// composed map, and as many for B's after it; 0: only the Tutte charts' map.
   int max_rounds = 200;
-  /// Each of the two phases (B's metric held still, then moving) ends when
-  /// a round lowers the energy by less than this fraction.
+  /// Each of the two phases of each chart (the other's metric held still,
+  /// then moving) ends when a round lowers the energy by less than this fraction.
   double relative_tolerance = 1e-4;
   /// Whether to build the overlay (CrossParameterization::overlay).
   bool overlay = false;
@@ -95,11 +96,12 @@ struct CrossParameterization {
   VertexMap b_to_a;
   Distortion distortion_a_to_b;  ///< per original face of A
   Distortion distortion_b_to_a;
-  /// Conformal energy (MIPS; 4 = conformal) of the optimized composed map,
-  /// per area of A, measured on the charts' triangles, before and after the
-  /// optimization.
+  /// Conformal energy (MIPS; 4 = conformal) of the optimized composed map
+  /// A -> B, per area of A, measured on the charts' triangles, before and
+  /// after the optimization of both charts.
   double energy_start = 0, energy_final = 0;
-  int rounds = 0;  ///< rounds of the optimization that lowered the energy
+  int rounds = 0;  ///< rounds of the optimization that lowered the energy, both charts'
+
   /// Whether the optimized map was kept; else the Tutte charts' map had
   /// fewer flipped triangles (the energies are still the optimization's).
   bool optimized = false;
