@@ -499,7 +499,8 @@ Rounds optimize_against(Chart& moving, const Chart& fixed, const quad::PatchMesh
 }
 
 /// One map through the two charts: both made with `chart_iterations`, then
-/// A's optimized for the composed map in up to `max_rounds` rounds.
+/// A's optimized for the composed map in up to `max_rounds` rounds, and B's
+/// after it.
 struct ChartMap {
   Chart a_chart, b_chart;
   std::vector<Chart::Location> a_in_b;
@@ -533,7 +534,6 @@ ChartMap map_through_charts(const MappedMesh& a_side, const MappedMesh& b_side, 
   Chart a_chart = make_chart(a_patches, domain_polygons(a_patches, num_faces), chart_iterations);
   ChartMap m{std::move(a_chart), b_future.get(), {}, {}};
   Chart& a_opt = m.a_chart;
-  const Chart& b_ref = m.b_chart;
   CrossParameterization& result = m.map;
 
   const Rounds a_rounds = optimize_against(a_opt, m.b_chart, b_patches, max_rounds, say, settings.relative_tolerance);
@@ -550,13 +550,14 @@ ChartMap map_through_charts(const MappedMesh& a_side, const MappedMesh& b_side, 
     say("map: B's chart against A's, energy " + std::to_string(b_rounds.energy_start) + " -> " +
         std::to_string(b_rounds.energy_final) + " in " + std::to_string(b_rounds.rounds) + " rounds");
     result.rounds += b_rounds.rounds;
-    m.a_in_b = locate_centroids(a_opt, b_ref);
-    energy = composed_energy(a_opt, metric_under(a_opt, b_ref, corner_metrics(b_ref, b_patches), m.a_in_b, false));
+    m.a_in_b = locate_centroids(a_opt, m.b_chart);
+    const auto b_metric = corner_metrics(m.b_chart, b_patches);
+    energy = composed_energy(a_opt, metric_under(a_opt, m.b_chart, b_metric, m.a_in_b, false));
   }
   result.energy_final = energy;
-  result.a_to_b = lift_vertices(a, a_mesh, a_patches, a_opt, b, b_mesh, b_side.locator, b_ref, m.a_in_b);
-  result.b_to_a = lift_vertices(b, b_mesh, b_patches, b_ref, a, a_mesh, a_side.locator, a_opt,
-                                locate_centroids(b_ref, a_opt));
+  result.a_to_b = lift_vertices(a, a_mesh, a_patches, a_opt, b, b_mesh, b_side.locator, m.b_chart, m.a_in_b);
+  result.b_to_a = lift_vertices(b, b_mesh, b_patches, m.b_chart, a, a_mesh, a_side.locator, a_opt,
+                                locate_centroids(m.b_chart, a_opt));
   result.distortion_a_to_b = measure_distortion(a_mesh, result.a_to_b, b_mesh);
   result.distortion_b_to_a = measure_distortion(b_mesh, result.b_to_a, a_mesh);
   return m;

@@ -101,7 +101,6 @@ struct CrossParameterization {
   /// after the optimization of both charts.
   double energy_start = 0, energy_final = 0;
   int rounds = 0;  ///< rounds of the optimization that lowered the energy, both charts'
-
   /// Whether the optimized map was kept; else the Tutte charts' map had
   /// fewer flipped triangles (the energies are still the optimization's).
   bool optimized = false;
