@@ -61,7 +61,7 @@ std::vector<Eigen::Vector3d> subdivision_limit_points(const LayoutMesh& layout,
 }
 
 PolygonSoup without_valence_two(const PolygonSoup& soup, std::vector<int>& kept) {
-  // Per vertex: its distinct neighbours, and whether an edge there has only one face.
+  // Per vertex: how many distinct edges it has, and whether one of them has only one face.
   std::map<std::pair<int, int>, int> edge_faces;
   for (const auto& f : soup.faces)
     for (size_t k = 0; k < f.size(); ++k) ++edge_faces[std::minmax(f[k], f[(k + 1) % f.size()])];
