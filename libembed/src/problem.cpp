@@ -120,7 +120,7 @@ Problem make_problem(PolygonSoup target, PolygonSoup layout, const ProblemOption
     SnappedLandmarks snapped = snap_landmarks(layout_points, problem.target);
     if (options.snap != LayoutSnap::Vertices) {
       // A control mesh lies off the surface it stands for (the bundled
-X
+      // fish's up to 11% of the diagonal, its limit points at most 2.3%), and
       // landmarks snapped from its vertices give patches of shapes it never
       // had.
       SnappedLandmarks from_limit =
