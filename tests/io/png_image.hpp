@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -23,14 +24,13 @@ struct Image {
   Rgb at(int x, int y) const { return pixels[static_cast<std::size_t>(y) * width + x]; }
 };
 
-inline Image read_png(const std::string& path) {
-  vtkNew<vtkPNGReader> reader;
-  REQUIRE(reader->CanReadFile(path.c_str()) != 0);
-  reader->SetFileName(path.c_str());
+/// The image a reader set to a file or a memory buffer decodes.
+inline Image decode_png(vtkPNGReader* reader) {
   reader->Update();
   vtkImageData* data = reader->GetOutput();
   int dims[3];
   data->GetDimensions(dims);
+  REQUIRE(dims[2] == 1);
   auto* scalars = vtkUnsignedCharArray::SafeDownCast(data->GetPointData()->GetScalars());
   REQUIRE(scalars != nullptr);
   const int channels = scalars->GetNumberOfComponents();
@@ -46,6 +46,20 @@ inline Image read_png(const std::string& path) {
       image.pixels.push_back({p[0], p[1], p[2]});
     }
   return image;
+}
+
+inline Image read_png(const std::string& path) {
+  vtkNew<vtkPNGReader> reader;
+  REQUIRE(reader->CanReadFile(path.c_str()) != 0);
+  reader->SetFileName(path.c_str());
+  return decode_png(reader);
+}
+
+inline Image read_png_bytes(const std::vector<std::uint8_t>& png) {
+  vtkNew<vtkPNGReader> reader;
+  reader->SetMemoryBuffer(png.data());
+  reader->SetMemoryBufferLength(static_cast<vtkIdType>(png.size()));
+  return decode_png(reader);
 }
 
 }  // namespace embed::testing

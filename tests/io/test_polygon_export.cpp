@@ -9,6 +9,7 @@
 #include "io/surfaces.hpp"
 #include "io/vtk_writer.hpp"
 
+#include "png_image.hpp"
 #include "test_util.hpp"
 
 #include <catch2/catch.hpp>
@@ -18,13 +19,9 @@
 #include <vtkCellType.h>
 #include <vtkDoubleArray.h>
 #include <vtkIdList.h>
-#include <vtkImageData.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
-#include <vtkPNGReader.h>
-#include <vtkPointData.h>
 #include <vtkPolyData.h>
-#include <vtkUnsignedCharArray.h>
 #include <vtkXMLPolyDataReader.h>
 
 #include <array>
@@ -43,6 +40,9 @@ namespace fs = std::filesystem;
 using io::PolygonSurface;
 using io::RenderLayer;
 using io::RenderOptions;
+using embed::testing::Image;
+using embed::testing::read_png;
+using embed::testing::Rgb;
 using embed::testing::TempDir;
 
 namespace {
@@ -130,9 +130,9 @@ RenderLayer quad_layer() {
   return layer;
 }
 
-bool near_color(const unsigned char* pixel, const std::array<float, 3>& color, int tolerance) {
+bool near_color(const Rgb& pixel, const std::array<float, 3>& color, int tolerance) {
   for (int c = 0; c < 3; ++c) {
-    if (std::abs(int(pixel[c]) - int(std::lround(color[c] * 255.0f))) > tolerance) return false;
+    if (std::abs(pixel[c] - int(std::lround(color[c] * 255.0f))) > tolerance) return false;
   }
   return true;
 }
@@ -457,27 +457,14 @@ TEST_CASE("render_png: quad layer over a triangle layer gives a PNG of the reque
   io::render_png(path, {triangle, quads}, options);
   REQUIRE(fs::exists(path));
 
-  vtkNew<vtkPNGReader> reader;
-  REQUIRE(reader->CanReadFile(path.c_str()) != 0);
-  reader->SetFileName(path.c_str());
-  reader->Update();
-  vtkImageData* image = reader->GetOutput();
-  int dims[3];
-  image->GetDimensions(dims);
-  CHECK(dims[0] == 160);
-  CHECK(dims[1] == 120);
-  CHECK(dims[2] == 1);
-  auto* pixels = vtkUnsignedCharArray::SafeDownCast(image->GetPointData()->GetScalars());
-  REQUIRE(pixels != nullptr);
-  const int channels = pixels->GetNumberOfComponents();
-  REQUIRE(channels >= 3);
-  REQUIRE(pixels->GetNumberOfTuples() == 160 * 120);
+  const Image image = read_png(path);
+  CHECK(image.width == 160);
+  CHECK(image.height == 120);
+  REQUIRE(image.pixels.size() == 160u * 120u);
 
   // Count pixels by colour: background, triangle, each quad's label colour, edges.
   int background = 0, triangle_pixels = 0, label0 = 0, label1 = 0, dark = 0;
-  const unsigned char* data = pixels->GetPointer(0);
-  for (vtkIdType i = 0; i < pixels->GetNumberOfTuples(); ++i) {
-    const unsigned char* p = data + i * channels;
+  for (const Rgb& p : image.pixels) {
     if (near_color(p, {1.0f, 1.0f, 1.0f}, 2)) ++background;
     if (near_color(p, triangle.color, 12)) ++triangle_pixels;
     if (near_color(p, io::label_color(0), 12)) ++label0;
@@ -512,16 +499,9 @@ TEST_CASE("render_png: segments are drawn over the polygons, line_width wide", "
     quads.segment_color = {0.0f, 0.0f, 1.0f};
     quads.line_width = width;
     io::render_png(path, {quads}, options);
-    vtkNew<vtkPNGReader> reader;
-    reader->SetFileName(path.c_str());
-    reader->Update();
-    auto* pixels = vtkUnsignedCharArray::SafeDownCast(reader->GetOutput()->GetPointData()->GetScalars());
-    REQUIRE(pixels != nullptr);
     int blue = 0;
-    for (vtkIdType i = 0; i < pixels->GetNumberOfTuples(); ++i) {
-      const unsigned char* p = pixels->GetPointer(0) + i * pixels->GetNumberOfComponents();
+    for (const Rgb& p : read_png(path).pixels)
       if (p[0] < 60 && p[1] < 60 && p[2] > 190) ++blue;
-    }
     return blue;
   };
   const int thin = count_blue(1.0f), wide = count_blue(6.0f);

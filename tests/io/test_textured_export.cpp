@@ -8,18 +8,13 @@
 #include "io/image.hpp"
 #include "io/render.hpp"
 
+#include "png_image.hpp"
 #include "test_util.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <Eigen/Geometry>
 #include <tiny_gltf.h>
-
-#include <vtkImageData.h>
-#include <vtkNew.h>
-#include <vtkPNGReader.h>
-#include <vtkPointData.h>
-#include <vtkUnsignedCharArray.h>
 
 #include <array>
 #include <cmath>
@@ -115,7 +110,7 @@ private:
   std::optional<std::string> old_;
 };
 
-using Rgb = std::array<int, 3>;
+using embed::testing::Rgb;
 
 Rgb pixel_of(const RgbImage& image, int x, int y) {
   const std::size_t k = (static_cast<std::size_t>(y) * image.width + x) * 3;
@@ -129,45 +124,21 @@ bool near(const Rgb& a, const Rgb& b, int tolerance) {
   return true;
 }
 
-/// A PNG decoded by VTK, as an RgbImage (rows from the top).
-RgbImage decode_png(vtkPNGReader* reader) {
-  reader->Update();
-  vtkImageData* data = reader->GetOutput();
-  int dims[3];
-  data->GetDimensions(dims);
-  auto* pixels = vtkUnsignedCharArray::SafeDownCast(data->GetPointData()->GetScalars());
-  REQUIRE(pixels != nullptr);
-  const int channels = pixels->GetNumberOfComponents();
-  REQUIRE(channels >= 3);
-  REQUIRE(dims[2] == 1);
+/// A PNG decoded by VTK (png_image.hpp), as the library's RgbImage.
+RgbImage as_rgb_image(const embed::testing::Image& decoded) {
   RgbImage image;
-  image.width = dims[0];
-  image.height = dims[1];
-  image.rgb.resize(static_cast<std::size_t>(dims[0]) * dims[1] * 3);
-  for (int y = 0; y < dims[1]; ++y) {
-    for (int x = 0; x < dims[0]; ++x) {
-      // VTK keeps rows from the bottom.
-      const unsigned char* p =
-          pixels->GetPointer(0) + (static_cast<std::size_t>(dims[1] - 1 - y) * dims[0] + x) * channels;
-      std::copy(p, p + 3, image.rgb.begin() + (static_cast<std::size_t>(y) * dims[0] + x) * 3);
-    }
-  }
+  image.width = decoded.width;
+  image.height = decoded.height;
+  for (const Rgb& p : decoded.pixels)
+    for (int c : p) image.rgb.push_back(static_cast<std::uint8_t>(c));
   return image;
 }
 
 RgbImage decode_png_bytes(const std::vector<std::uint8_t>& png) {
-  vtkNew<vtkPNGReader> reader;
-  reader->SetMemoryBuffer(png.data());
-  reader->SetMemoryBufferLength(static_cast<vtkIdType>(png.size()));
-  return decode_png(reader);
+  return as_rgb_image(embed::testing::read_png_bytes(png));
 }
 
-RgbImage decode_png_file(const std::string& path) {
-  vtkNew<vtkPNGReader> reader;
-  REQUIRE(reader->CanReadFile(path.c_str()) != 0);
-  reader->SetFileName(path.c_str());
-  return decode_png(reader);
-}
+RgbImage decode_png_file(const std::string& path) { return as_rgb_image(embed::testing::read_png(path)); }
 
 tinygltf::Model load_glb(const std::string& path) {
   tinygltf::TinyGLTF loader;

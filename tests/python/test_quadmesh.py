@@ -6,7 +6,7 @@ import trimesh
 
 import layout_embedding as le
 
-from conftest import ROOT, app_report
+from conftest import ROOT, SPHERE, app_report
 
 # The bundled hand (closed, genus 0) and its 78-quad layout; one thread
 # makes branch-and-bound's result the same in every run, here and in quadmesh.
@@ -65,7 +65,6 @@ def test_valence_two_vertices_are_dropped_unless_kept():
     # A cube layout with a vertex at every edge's middle, on a sphere: as
     # the command line does, quadmesh drops those 12 (the cube's 8 corners
     # become its valence-3 vertices) unless asked to keep them.
-    from conftest import SPHERE
     corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float) / np.sqrt(3)
     quads = [[0, 1, 3, 2], [4, 6, 7, 5], [0, 4, 5, 1], [2, 3, 7, 6], [0, 2, 6, 4], [1, 5, 7, 3]]
     points, middle, octagons = list(corners), {}, []
