@@ -283,6 +283,7 @@ Json crossparam_report(const map::CrossParameterization& m, const MappedModel& a
                    {"energy_final", m.energy_final},
                    {"rounds", m.rounds},
                    {"kept", m.optimized ? "optimized" : "tutte"}}},
+                 {"untangling", {{"flipped_before", m.flipped_before_untangling}, {"moves", m.untangling_moves}}},
                  {"map_s", m.seconds}};
   if (!m.overlay_problem.empty()) report["overlay_problem"] = m.overlay_problem;
   report["a"] = mapped_model_json(a, algorithm);

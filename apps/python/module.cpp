@@ -514,6 +514,10 @@ nb::tuple crossparam_call(const Mesh& layout, const Mesh& layout_b, const Mesh& 
   optimization["rounds"] = m->rounds;
   optimization["kept"] = m->optimized ? "optimized" : "tutte";
   figures["optimization"] = optimization;
+  nb::dict untangling;
+  untangling["flipped_before"] = m->flipped_before_untangling;
+  untangling["moves"] = m->untangling_moves;
+  figures["untangling"] = untangling;
   if (!m->overlay_problem.empty()) figures["overlay_problem"] = m->overlay_problem;
   figures["map_s"] = m->seconds;
   figures["a"] = ma.summary;

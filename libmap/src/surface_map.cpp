@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <future>
+#include <limits>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -362,6 +363,68 @@ Eigen::Vector3d position(const embed::RefinableMesh& mesh, const SurfacePoint& p
          p.barycentric[2] * mesh.position(v[2]);
 }
 
+namespace {
+
+/// One triangle of `source` under `map`: unmapped (a corner outside a disk
+/// layout), flipped (its image faces against the target's normals there, or
+/// has no area), or mapped, with its Jacobian between the two triangles'
+/// own orthonormal frames.
+struct TriangleImage {
+  enum class State { Unmapped, Flipped, Mapped } state = State::Unmapped;
+  Eigen::Matrix2d jacobian = Eigen::Matrix2d::Zero();
+  double source_area = 0, image_area = 0;
+};
+
+TriangleImage triangle_image(const embed::RefinableMesh& source, const VertexMap& map,
+                             const embed::RefinableMesh& target, int f) {
+  TriangleImage t;
+  const auto v = source.face_vertices(f);
+  if (map.image[v[0]].face < 0 || map.image[v[1]].face < 0 || map.image[v[2]].face < 0) return t;
+  const Eigen::Vector3d a = source.position(v[0]), e1 = source.position(v[1]) - a, e2 = source.position(v[2]) - a;
+  Eigen::Vector3d p[3], surface_normal = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    p[k] = position(target, map.image[v[k]]);
+    surface_normal += target.face_area_normal(map.image[v[k]].face).normalized();
+  }
+  const Eigen::Vector3d f1 = p[1] - p[0], f2 = p[2] - p[0];
+  const Eigen::Vector3d image_normal = f1.cross(f2);
+  t.source_area = 0.5 * e1.cross(e2).norm();
+  t.image_area = 0.5 * image_normal.norm();
+  if (!(image_normal.dot(surface_normal) > 0)) {
+    t.state = TriangleImage::State::Flipped;
+    return t;
+  }
+  auto frame = [](const Eigen::Vector3d& u, const Eigen::Vector3d& w) {
+    const Eigen::Vector3d x = u.normalized(), y = (u.cross(w)).cross(u).normalized();
+    Eigen::Matrix2d m;
+    m << u.dot(x), w.dot(x), u.dot(y), w.dot(y);
+    return m;
+  };
+  t.state = TriangleImage::State::Mapped;
+  t.jacobian = frame(f1, f2) * frame(e1, e2).inverse();
+  return t;
+}
+
+/// Singular values s1 >= s2 of a 2x2 matrix: s1^2 + s2^2 = |J|_F^2, s1 s2 = |det J|.
+Eigen::Vector2d singular_values(const Eigen::Matrix2d& j) {
+  const double frobenius = j.squaredNorm(), det = std::abs(j.determinant());
+  const double root = std::sqrt(std::max(0.0, frobenius * frobenius - 4 * det * det));
+  return {std::sqrt((frobenius + root) / 2), std::sqrt(std::max(0.0, (frobenius - root) / 2))};
+}
+
+/// The conformal ratio s1 / s2 of a triangle's image (as measure_distortion
+/// judges it): infinity if flipped, 1 if not mapped at all.
+double image_conformal_ratio(const embed::RefinableMesh& source, const VertexMap& map,
+                             const embed::RefinableMesh& target, int f) {
+  const TriangleImage t = triangle_image(source, map, target, f);
+  if (t.state == TriangleImage::State::Unmapped) return 1;
+  if (t.state == TriangleImage::State::Flipped) return std::numeric_limits<double>::infinity();
+  const Eigen::Vector2d s = singular_values(t.jacobian);
+  return s[1] > 0 ? s[0] / s[1] : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
 Distortion measure_distortion(const embed::RefinableMesh& source, const VertexMap& map,
                               const embed::RefinableMesh& target) {
   Distortion d;
@@ -371,32 +434,17 @@ Distortion measure_distortion(const embed::RefinableMesh& source, const VertexMa
   d.flipped.assign(num_faces, 0);
   double source_area = 0, image_area = 0;
   for (int f = 0; f < num_faces; ++f) {
-    const auto v = source.face_vertices(f);
-    if (map.image[v[0]].face < 0 || map.image[v[1]].face < 0 || map.image[v[2]].face < 0) continue;
+    const TriangleImage t = triangle_image(source, map, target, f);
+    if (t.state == TriangleImage::State::Unmapped) continue;
     mapped[f] = 1;
-    const Eigen::Vector3d a = source.position(v[0]), e1 = source.position(v[1]) - a, e2 = source.position(v[2]) - a;
-    Eigen::Vector3d p[3], surface_normal = Eigen::Vector3d::Zero();
-    for (int k = 0; k < 3; ++k) {
-      p[k] = position(target, map.image[v[k]]);
-      surface_normal += target.face_area_normal(map.image[v[k]].face).normalized();
-    }
-    const Eigen::Vector3d f1 = p[1] - p[0], f2 = p[2] - p[0];
-    const Eigen::Vector3d image_normal = f1.cross(f2);
-    source_area += 0.5 * e1.cross(e2).norm();
-    image_area += 0.5 * image_normal.norm();
-    if (!(image_normal.dot(surface_normal) > 0)) {
+    source_area += t.source_area;
+    image_area += t.image_area;
+    if (t.state == TriangleImage::State::Flipped) {
       d.flipped[f] = 1;
       ++d.flipped_count;
       continue;
     }
-    // Each triangle in its own orthonormal frame: 2x2 edge matrices.
-    auto frame = [](const Eigen::Vector3d& u, const Eigen::Vector3d& w) {
-      const Eigen::Vector3d x = u.normalized(), y = (u.cross(w)).cross(u).normalized();
-      Eigen::Matrix2d m;
-      m << u.dot(x), w.dot(x), u.dot(y), w.dot(y);
-      return m;
-    };
-    jacobians[f] = frame(f1, f2) * frame(e1, e2).inverse();
+    jacobians[f] = t.jacobian;
   }
   const double scale = source_area > 0 ? std::sqrt(image_area / source_area) : 1.0;
   d.area_ratio.assign(num_faces, std::nan(""));
@@ -405,11 +453,7 @@ Distortion measure_distortion(const embed::RefinableMesh& source, const VertexMa
   int counted = 0;
   for (int f = 0; f < num_faces; ++f) {
     if (!mapped[f] || d.flipped[f]) continue;
-    // Singular values of a 2x2 matrix: s1^2 + s2^2 = |J|_F^2, s1 s2 = |det J|.
-    const double frobenius = jacobians[f].squaredNorm(), det = std::abs(jacobians[f].determinant());
-    const double root = std::sqrt(std::max(0.0, frobenius * frobenius - 4 * det * det));
-    const Eigen::Vector2d s =
-        Eigen::Vector2d(std::sqrt((frobenius + root) / 2), std::sqrt(std::max(0.0, (frobenius - root) / 2))) / scale;
+    const Eigen::Vector2d s = singular_values(jacobians[f]) / scale;
     if (!(s[1] > 0)) {
       d.flipped[f] = 1;
       ++d.flipped_count;
@@ -433,6 +477,89 @@ Distortion measure_distortion(const embed::RefinableMesh& source, const VertexMa
     d.mean_symmetric_dirichlet /= counted;
   }
   return d;
+}
+
+int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, const embed::RefinableMesh& target,
+                        const SurfaceLocator& on_target, const std::vector<int>& fixed_vertices, double worst_allowed) {
+  const int n = source.num_vertices();
+  std::vector<std::vector<int>> faces_at(n);
+  for (int f = 0; f < source.num_faces(); ++f)
+    for (int v : source.face_vertices(f)) faces_at[v].push_back(f);
+  std::vector<char> fixed(n, 0);
+  for (int v : fixed_vertices) fixed[v] = 1;
+  auto is_flipped = [&](int f) { return std::isinf(image_conformal_ratio(source, map, target, f)); };
+  // Flipped triangles round v, and the largest conformal ratio of the others.
+  auto star = [&](int v, int* flipped) {
+    double worst = 1;
+    *flipped = 0;
+    for (int f : faces_at[v]) {
+      const double r = image_conformal_ratio(source, map, target, f);
+      if (std::isinf(r))
+        ++*flipped;
+      else
+        worst = std::max(worst, r);
+    }
+    return worst;
+  };
+  int moves = 0;
+  for (int round = 0; round < 20; ++round) {
+    std::vector<int> candidates;
+    for (int f = 0; f < source.num_faces(); ++f)
+      if (is_flipped(f))
+        for (int v : source.face_vertices(f))
+          if (!fixed[v] && map.image[v].face >= 0) candidates.push_back(v);
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    int round_moves = 0;
+    for (int v : candidates) {
+      int flipped_before = 0;
+      const double worst_before = star(v, &flipped_before);
+      if (flipped_before == 0) continue;  // an earlier move mended it
+      const Eigen::Vector3d from = position(target, map.image[v]);
+      // Where to try: on the way to the mean of the neighbours' images, and
+      // just across the far edge of each flipped triangle (its foot on that
+      // edge's line, and past it).
+      std::vector<Eigen::Vector3d> tries;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      int count = 0;
+      for (int f : faces_at[v])
+        for (int w : source.face_vertices(f))
+          if (w != v && map.image[w].face >= 0) {
+            mean += position(target, map.image[w]);
+            ++count;
+          }
+      if (count > 0)
+        for (double step : {1.5, 1.0, 0.75, 0.5, 0.25, 0.125}) tries.push_back(from + step * (mean / count - from));
+      for (int f : faces_at[v]) {
+        if (!is_flipped(f)) continue;
+        const auto fv = source.face_vertices(f);
+        const int k = static_cast<int>(std::find(fv.begin(), fv.end(), v) - fv.begin());
+        if (map.image[fv[(k + 1) % 3]].face < 0 || map.image[fv[(k + 2) % 3]].face < 0) continue;
+        const Eigen::Vector3d q = position(target, map.image[fv[(k + 1) % 3]]),
+                              edge = position(target, map.image[fv[(k + 2) % 3]]) - q;
+        if (!(edge.squaredNorm() > 0)) continue;
+        const Eigen::Vector3d foot = q + edge.dot(from - q) / edge.squaredNorm() * edge;
+        for (double past : {0.1, 0.3, 1.0}) tries.push_back(foot + past * (foot - from));
+      }
+      const SurfacePoint old = map.image[v];
+      SurfacePoint best = old;
+      int best_flipped = flipped_before;
+      for (const Eigen::Vector3d& p : tries) {
+        map.image[v] = on_target.locate(p);
+        int flipped_now = 0;
+        const double worst_now = star(v, &flipped_now);
+        if (flipped_now < best_flipped && worst_now <= std::max(worst_before, worst_allowed)) {
+          best = map.image[v];
+          best_flipped = flipped_now;
+        }
+      }
+      map.image[v] = best;
+      round_moves += best_flipped < flipped_before;
+    }
+    moves += round_moves;
+    if (round_moves == 0) break;
+  }
+  return moves;
 }
 
 namespace {
@@ -611,6 +738,21 @@ CrossParameterization cross_parameterize(const embed::PathNetwork& a, const embe
   }
   CrossParameterization result = std::move(kept.map);
   say(std::string("map: kept the ") + (result.optimized ? "optimized map" : "Tutte charts' map"));
+  if (settings.untangle && flipped(result) > 0) {
+    result.flipped_before_untangling = flipped(result);
+    // A flipped triangle may become a distorted one, though none more than
+    // the worst of the map already (or 10).
+    result.untangling_moves =
+        untangle_vertex_map(a_mesh, result.a_to_b, b_mesh, b_side.locator, a.landmarks,
+                 std::max(10.0, result.distortion_a_to_b.max_conformal_ratio)) +
+        untangle_vertex_map(b_mesh, result.b_to_a, a_mesh, a_side.locator, b.landmarks,
+                 std::max(10.0, result.distortion_b_to_a.max_conformal_ratio));
+    result.distortion_a_to_b = measure_distortion(a_mesh, result.a_to_b, b_mesh);
+    result.distortion_b_to_a = measure_distortion(b_mesh, result.b_to_a, a_mesh);
+    say("map: untangled, " + std::to_string(result.flipped_before_untangling) + " -> " +
+        std::to_string(flipped(result)) + " flipped triangles in " + std::to_string(result.untangling_moves) +
+        " moves");
+  }
   if (settings.overlay) {
     try {
       result.overlay = make_overlay(a_side.patches, kept.a_chart, b_side.patches, kept.b_chart, kept.a_in_b);

@@ -144,6 +144,7 @@ TEST_CASE("cross_parameterize: a sphere onto its affine stretch", "[map]") {
   const auto m = map::cross_parameterize(a.network, a.mesh, b.network, b.mesh, settings);
 
   SECTION("bijective") {
+    REQUIRE(m.flipped_before_untangling == 0);  // the charts' map itself
     REQUIRE(m.distortion_a_to_b.flipped_count == 0);
     REQUIRE(m.distortion_b_to_a.flipped_count == 0);
     // The images tile the other surface once (up to the chords' shortfall).
@@ -192,6 +193,7 @@ TEST_CASE("cross_parameterize: a sphere onto a bumpy sphere, optimized and overl
   map::MapSettings settings;
   settings.overlay = true;
   const auto m = map::cross_parameterize(a.network, a.mesh, b.network, b.mesh, settings);
+  REQUIRE(m.flipped_before_untangling == 0);  // the charts' map itself
   REQUIRE(m.distortion_a_to_b.flipped_count == 0);
   REQUIRE(m.distortion_b_to_a.flipped_count == 0);
   // The optimization never ends above its start, and here it has work to do.
@@ -208,6 +210,53 @@ TEST_CASE("cross_parameterize: a sphere onto a bumpy sphere, optimized and overl
       found = (m.overlay.on_a[v] - a.mesh.position(l)).norm() < 1e-9 &&
               (m.overlay.on_b[v] - b.mesh.position(l)).norm() < 1e-9;
     REQUIRE(found);
+  }
+}
+
+TEST_CASE("untangle_vertex_map: an image pushed past its neighbour is brought back", "[map]") {
+  const RefinableMesh sphere(shapes::icosphere(8));
+  const map::SurfaceLocator locator(sphere);
+  map::VertexMap identity;
+  for (int v = 0; v < sphere.num_vertices(); ++v) identity.image.push_back(locator.locate(sphere.position(v)));
+  // Against the sphere's own normal (its centre is the origin), not the
+  // library's judgement.
+  auto reversed = [&](const map::VertexMap& m) {
+    int count = 0;
+    for (int f = 0; f < sphere.num_faces(); ++f) {
+      const auto v = sphere.face_vertices(f);
+      const Eigen::Vector3d p0 = map::position(sphere, m.image[v[0]]), p1 = map::position(sphere, m.image[v[1]]),
+                            p2 = map::position(sphere, m.image[v[2]]);
+      count += !((p1 - p0).cross(p2 - p0).dot(p0 + p1 + p2) > 0);
+    }
+    return count;
+  };
+  REQUIRE(reversed(identity) == 0);
+  // Vertex 0's image half an edge beyond its neighbour w.
+  const int w = sphere.to_vertex(sphere.out_halfedge(0));
+  map::VertexMap tangled = identity;
+  tangled.image[0] = locator.locate(sphere.position(w) + 0.5 * (sphere.position(w) - sphere.position(0)));
+  const int tangled_count = reversed(tangled);
+  REQUIRE(tangled_count > 0);
+  REQUIRE(map::measure_distortion(sphere, tangled, sphere).flipped_count == tangled_count);
+
+  SECTION("free: no triangle stays reversed") {
+    const int moves = map::untangle_vertex_map(sphere, tangled, sphere, locator, {}, 10);
+    REQUIRE(moves >= 1);
+    REQUIRE(reversed(tangled) == 0);
+    REQUIRE(map::measure_distortion(sphere, tangled, sphere).flipped_count == 0);
+    REQUIRE(map::measure_distortion(sphere, tangled, sphere).max_conformal_ratio <= 10);
+  }
+  SECTION("a fixed vertex keeps its image, and nothing gets worse") {
+    const map::SurfacePoint kept = tangled.image[0];
+    map::untangle_vertex_map(sphere, tangled, sphere, locator, {0}, 10);
+    REQUIRE(tangled.image[0].face == kept.face);
+    REQUIRE(tangled.image[0].barycentric == kept.barycentric);
+    REQUIRE(reversed(tangled) <= tangled_count);
+  }
+  SECTION("an untangled map is left as it is") {
+    REQUIRE(map::untangle_vertex_map(sphere, identity, sphere, locator, {}, 10) == 0);
+    for (int v = 0; v < sphere.num_vertices(); ++v)
+      REQUIRE((map::position(sphere, identity.image[v]) - sphere.position(v)).norm() < 1e-12);
   }
 }
 

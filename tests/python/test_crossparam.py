@@ -29,6 +29,7 @@ def test_matches_the_report_of_the_command_line(tmp_path, pair):
             assert pair.report[side][key] == pytest.approx(value, rel=1e-9), (side, key)
     for key, value in report["optimization"].items():
         assert pair.optimization[key] == (value if isinstance(value, str) else pytest.approx(value, rel=1e-9)), key
+    assert pair.report["untangling"] == report["untangling"]
     assert pair.report["a"]["cost"] == pytest.approx(report["a"]["cost"], rel=1e-12)
     assert pair.report["b"]["cost"] == pytest.approx(report["b"]["cost"], rel=1e-12)
 

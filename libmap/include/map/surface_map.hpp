@@ -87,6 +87,8 @@ struct MapSettings {
   double relative_tolerance = 1e-4;
   /// Whether to build the overlay (CrossParameterization::overlay).
   bool overlay = false;
+  /// Whether to untangle the vertex maps at the end (see CrossParameterization::untangling_moves).
+  bool untangle = true;
   /// Called with a line of progress (for stderr).
   std::function<void(const std::string&)> progress;
 };
@@ -104,6 +106,15 @@ struct CrossParameterization {
   /// Whether the optimized map was kept; else the Tutte charts' map had
   /// fewer flipped triangles (the energies are still the optimization's).
   bool optimized = false;
+  /// The vertex maps' flipped triangles are a property of the vertices'
+  /// images only (the charts bend inside a triangle that a path crosses, so
+  /// its corners' images can come out in reverse order while the charts
+  /// stay injective). At the end, the image of each vertex of a flipped
+  /// triangle moves on the other surface towards the mean of its
+  /// neighbours' where that leaves fewer of its triangles flipped (and none
+  /// round it more distorted than the worst there was, or 10); landmarks
+  /// stay. The overlay and the energies are the charts'.
+  int flipped_before_untangling = 0, untangling_moves = 0;
   Overlay overlay;  ///< empty unless MapSettings::overlay
   /// Why the overlay is empty although asked for (its clipping found a
   /// piece of A not covered by B's triangles); empty otherwise.
@@ -127,6 +138,17 @@ Eigen::Vector3d position(const embed::RefinableMesh& mesh, const SurfacePoint& p
 /// to `map.image` on `target`.
 Distortion measure_distortion(const embed::RefinableMesh& source, const VertexMap& map,
                               const embed::RefinableMesh& target);
+
+/// Moves the images of the vertices of flipped triangles (as measure_distortion
+/// judges them) on `target`: each vertex of one, unless in `fixed_vertices`,
+/// to the best of a few points on the way to the mean of its neighbours'
+/// images and just across the far edge of each of its flipped triangles
+/// (each then put onto the surface), where fewer of its triangles come out
+/// flipped and none round it with a conformal ratio above the largest there
+/// was or `worst_allowed`. Rounds until none moves (at most 20); returns the
+/// moves made.
+int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, const embed::RefinableMesh& target,
+                        const SurfaceLocator& on_target, const std::vector<int>& fixed_vertices, double worst_allowed);
 
 /// The map file (docs/FILE_FORMATS.md): both directions, reloadable.
 void write_map(const std::string& path, const CrossParameterization& map, int a_faces, int b_faces);
