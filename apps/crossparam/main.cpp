@@ -37,7 +37,10 @@ goes to the point of B with the same domain coordinates. A's chart is then
 optimized for the conformal distortion of the map A -> B itself, no
 triangle of either chart ever inverting; of that map and the one through
 the plain Tutte charts, the one with fewer flipped triangles is kept
-(report.json: optimization.kept). Progress goes to stderr. Landmarks map
+(report.json: optimization.kept). Last, the vertex maps are untangled: each
+vertex of a flipped triangle moves on the other surface to a nearby point
+where fewer of its triangles flip (report.json: untangling). Progress goes
+to stderr. Landmarks map
 exactly onto landmarks. Layout vertex i sits on line i of
 --landmarks-a / --landmarks-b, or on the nearest vertex of the layout's own
 vertex positions (--layout for A, --layout-b for B: a layout with the same

@@ -488,21 +488,33 @@ int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, cons
   std::vector<char> fixed(n, 0);
   for (int v : fixed_vertices) fixed[v] = 1;
   auto is_flipped = [&](int f) { return std::isinf(image_conformal_ratio(source, map, target, f)); };
-  // Flipped triangles round v, and the largest conformal ratio of the others.
-  auto star = [&](int v, int* flipped) {
-    double worst = 1;
-    *flipped = 0;
+  // Round v: its flipped triangles, their images' area, and the largest
+  // conformal ratio of the others.
+  struct Star {
+    int flipped = 0;
+    double flipped_area = 0, worst = 1;
+  };
+  auto star = [&](int v) {
+    Star s;
     for (int f : faces_at[v]) {
-      const double r = image_conformal_ratio(source, map, target, f);
-      if (std::isinf(r))
-        ++*flipped;
-      else
-        worst = std::max(worst, r);
+      const TriangleImage t = triangle_image(source, map, target, f);
+      if (t.state == TriangleImage::State::Flipped) {
+        ++s.flipped;
+        s.flipped_area += t.image_area;
+      } else if (t.state == TriangleImage::State::Mapped) {
+        const Eigen::Vector2d sv = singular_values(t.jacobian);
+        s.worst = std::max(s.worst, sv[1] > 0 ? sv[0] / sv[1] : std::numeric_limits<double>::infinity());
+      }
     }
-    return worst;
+    return s;
+  };
+  // Better: fewer flipped, or as many with less flipped area (a cluster of
+  // flipped triangles may need one vertex to go part of the way first).
+  auto better = [](const Star& x, const Star& y) {
+    return x.flipped < y.flipped || (x.flipped == y.flipped && x.flipped_area < 0.99 * y.flipped_area);
   };
   int moves = 0;
-  for (int round = 0; round < 20; ++round) {
+  for (int round = 0; round < 50; ++round) {
     std::vector<int> candidates;
     for (int f = 0; f < source.num_faces(); ++f)
       if (is_flipped(f))
@@ -512,24 +524,35 @@ int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, cons
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
     int round_moves = 0;
     for (int v : candidates) {
-      int flipped_before = 0;
-      const double worst_before = star(v, &flipped_before);
-      if (flipped_before == 0) continue;  // an earlier move mended it
+      const Star before = star(v);
+      if (before.flipped == 0) continue;  // an earlier move mended it
       const Eigen::Vector3d from = position(target, map.image[v]);
-      // Where to try: on the way to the mean of the neighbours' images, and
-      // just across the far edge of each flipped triangle (its foot on that
-      // edge's line, and past it).
-      std::vector<Eigen::Vector3d> tries;
+      // Where to try: on the way to the mean of its neighbours' images;
+      // round it in the tangent plane, at fractions of their mean distance;
+      // and just across the far edge of each flipped triangle (its foot on
+      // that edge's line, and past it).
       Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      double spacing = 0;
       int count = 0;
       for (int f : faces_at[v])
         for (int w : source.face_vertices(f))
           if (w != v && map.image[w].face >= 0) {
-            mean += position(target, map.image[w]);
+            const Eigen::Vector3d p = position(target, map.image[w]);
+            mean += p;
+            spacing += (p - from).norm();
             ++count;
           }
-      if (count > 0)
-        for (double step : {1.5, 1.0, 0.75, 0.5, 0.25, 0.125}) tries.push_back(from + step * (mean / count - from));
+      std::vector<Eigen::Vector3d> tries;
+      if (count > 0) {
+        mean /= count;
+        spacing /= count;
+        for (double step : {1.5, 1.0, 0.75, 0.5, 0.25, 0.125}) tries.push_back(from + step * (mean - from));
+        const Eigen::Vector3d normal = target.face_area_normal(map.image[v].face).normalized();
+        const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+        for (double radius : {0.1, 0.3, 0.6})
+          for (int k = 0; k < 8; ++k)
+            tries.push_back(from + radius * spacing * (std::cos(k * EIGEN_PI / 4) * t1 + std::sin(k * EIGEN_PI / 4) * t2));
+      }
       for (int f : faces_at[v]) {
         if (!is_flipped(f)) continue;
         const auto fv = source.face_vertices(f);
@@ -541,20 +564,18 @@ int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, cons
         const Eigen::Vector3d foot = q + edge.dot(from - q) / edge.squaredNorm() * edge;
         for (double past : {0.1, 0.3, 1.0}) tries.push_back(foot + past * (foot - from));
       }
-      const SurfacePoint old = map.image[v];
-      SurfacePoint best = old;
-      int best_flipped = flipped_before;
+      SurfacePoint best = map.image[v];
+      Star best_star = before;
       for (const Eigen::Vector3d& p : tries) {
         map.image[v] = on_target.locate(p);
-        int flipped_now = 0;
-        const double worst_now = star(v, &flipped_now);
-        if (flipped_now < best_flipped && worst_now <= std::max(worst_before, worst_allowed)) {
+        const Star now = star(v);
+        if (better(now, best_star) && now.worst <= std::max(before.worst, worst_allowed)) {
           best = map.image[v];
-          best_flipped = flipped_now;
+          best_star = now;
         }
       }
       map.image[v] = best;
-      round_moves += best_flipped < flipped_before;
+      round_moves += better(best_star, before);
     }
     moves += round_moves;
     if (round_moves == 0) break;
@@ -738,21 +759,25 @@ CrossParameterization cross_parameterize(const embed::PathNetwork& a, const embe
   }
   CrossParameterization result = std::move(kept.map);
   say(std::string("map: kept the ") + (result.optimized ? "optimized map" : "Tutte charts' map"));
-  if (settings.untangle && flipped(result) > 0) {
+  if (flipped(result) > 0) {
+    // Only the map kept: untangled, the optimized map can beat the Tutte
+    // map's mean conformal ratio with a far larger maximum (sphere ->
+    // bumpy: 1.33 against 1.48, max 72 against 2.7; docs/BENCHMARKS.md).
     result.flipped_before_untangling = flipped(result);
     // A flipped triangle may become a distorted one, though none more than
-    // the worst of the map already (or 10).
+    // the direction's worst already (or 10).
     result.untangling_moves =
         untangle_vertex_map(a_mesh, result.a_to_b, b_mesh, b_side.locator, a.landmarks,
-                 std::max(10.0, result.distortion_a_to_b.max_conformal_ratio)) +
+                            std::max(10.0, result.distortion_a_to_b.max_conformal_ratio)) +
         untangle_vertex_map(b_mesh, result.b_to_a, a_mesh, a_side.locator, b.landmarks,
-                 std::max(10.0, result.distortion_b_to_a.max_conformal_ratio));
+                            std::max(10.0, result.distortion_b_to_a.max_conformal_ratio));
     result.distortion_a_to_b = measure_distortion(a_mesh, result.a_to_b, b_mesh);
     result.distortion_b_to_a = measure_distortion(b_mesh, result.b_to_a, a_mesh);
     say("map: untangled, " + std::to_string(result.flipped_before_untangling) + " -> " +
         std::to_string(flipped(result)) + " flipped triangles in " + std::to_string(result.untangling_moves) +
         " moves");
   }
+
   if (settings.overlay) {
     try {
       result.overlay = make_overlay(a_side.patches, kept.a_chart, b_side.patches, kept.b_chart, kept.a_in_b);

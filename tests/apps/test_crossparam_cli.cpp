@@ -78,6 +78,8 @@ TEST_CASE("crossparam: a sphere and its stretch, every output and the map file",
   const auto report = read_report(out);
   REQUIRE(report["rendered_distortion_png"] == false);
   REQUIRE(report["flipped_triangles"] == 0);
+  REQUIRE(report["untangling"]["flipped_before"] == 0);  // the charts' map needed no repair here
+  REQUIRE(report["untangling"]["moves"] == 0);
   REQUIRE(report["a_to_b"]["mean_conformal_ratio"].get<double>() >= 1.0);
   REQUIRE(report["optimization"]["energy_final"].get<double>() <= report["optimization"]["energy_start"].get<double>());
 

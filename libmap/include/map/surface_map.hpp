@@ -15,7 +15,9 @@
 // long as the charts are, and landmarks map exactly onto landmarks. Of that
 // map and the one through the two charts' Tutte starts (each patch onto its
 // polygon, sides by arc length), the one with fewer flipped triangles is
-// kept.
+// kept. The vertex maps read off it can still flip a triangle where a chart
+// bends inside it; last, they are untangled on the surfaces
+// (untangle_vertex_map).
 #include "embed/path_network.hpp"
 
 #include <Eigen/Core>
@@ -87,8 +89,6 @@ struct MapSettings {
   double relative_tolerance = 1e-4;
   /// Whether to build the overlay (CrossParameterization::overlay).
   bool overlay = false;
-  /// Whether to untangle the vertex maps at the end (see CrossParameterization::untangling_moves).
-  bool untangle = true;
   /// Called with a line of progress (for stderr).
   std::function<void(const std::string&)> progress;
 };
@@ -106,14 +106,14 @@ struct CrossParameterization {
   /// Whether the optimized map was kept; else the Tutte charts' map had
   /// fewer flipped triangles (the energies are still the optimization's).
   bool optimized = false;
-  /// The vertex maps' flipped triangles are a property of the vertices'
-  /// images only (the charts bend inside a triangle that a path crosses, so
-  /// its corners' images can come out in reverse order while the charts
-  /// stay injective). At the end, the image of each vertex of a flipped
-  /// triangle moves on the other surface towards the mean of its
-  /// neighbours' where that leaves fewer of its triangles flipped (and none
-  /// round it more distorted than the worst there was, or 10); landmarks
-  /// stay. The overlay and the energies are the charts'.
+  /// The vertex maps can flip triangles although both charts are injective:
+  /// the charts bend inside a triangle that a path crosses, so its corners'
+  /// images can come out in reverse order. At the end the vertex maps are
+  /// untangled (untangle_vertex_map, no triangle above the direction's
+  /// largest conformal ratio or 10; landmarks stay): flipped triangles
+  /// before that (0 if there were none), and the moves made. The overlay and
+  /// the energies are the charts', so the vertex maps are the overlay's
+  /// restriction to the vertices except where moved.
   int flipped_before_untangling = 0, untangling_moves = 0;
   Overlay overlay;  ///< empty unless MapSettings::overlay
   /// Why the overlay is empty although asked for (its clipping found a
@@ -140,13 +140,14 @@ Distortion measure_distortion(const embed::RefinableMesh& source, const VertexMa
                               const embed::RefinableMesh& target);
 
 /// Moves the images of the vertices of flipped triangles (as measure_distortion
-/// judges them) on `target`: each vertex of one, unless in `fixed_vertices`,
-/// to the best of a few points on the way to the mean of its neighbours'
-/// images and just across the far edge of each of its flipped triangles
-/// (each then put onto the surface), where fewer of its triangles come out
-/// flipped and none round it with a conformal ratio above the largest there
-/// was or `worst_allowed`. Rounds until none moves (at most 20); returns the
-/// moves made.
+/// judges them) on `target`. Each vertex of one, unless in `fixed_vertices`,
+/// tries a few points (on the way to the mean of its neighbours' images,
+/// round it in the tangent plane, just across the far edge of each of its
+/// flipped triangles; each put onto the surface) and takes the one that
+/// leaves the fewest of its triangles flipped, or as many with less flipped
+/// image area (so that a cluster comes apart one step at a time), with none
+/// of them above the conformal ratio `worst_allowed` or the largest round it
+/// before. Rounds until nothing moves (at most 50); returns the moves made.
 int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, const embed::RefinableMesh& target,
                         const SurfaceLocator& on_target, const std::vector<int>& fixed_vertices, double worst_allowed);
 
