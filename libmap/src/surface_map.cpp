@@ -14,9 +14,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <future>
 #include <limits>
-#include <cmath>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -514,12 +514,20 @@ int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, cons
     return x.flipped < y.flipped || (x.flipped == y.flipped && x.flipped_area < 0.99 * y.flipped_area);
   };
   int moves = 0;
-  for (int round = 0; round < 50; ++round) {
+  // Rounds that only shrink flipped areas end after a few: the area is a
+  // guide, the count is what is wanted.
+  int fewest_flipped = std::numeric_limits<int>::max(), rounds_without_fewer = 0;
+  for (int round = 0; round < 50 && rounds_without_fewer < 5; ++round) {
     std::vector<int> candidates;
+    int flipped = 0;
     for (int f = 0; f < source.num_faces(); ++f)
-      if (is_flipped(f))
+      if (is_flipped(f)) {
+        ++flipped;
         for (int v : source.face_vertices(f))
           if (!fixed[v] && map.image[v].face >= 0) candidates.push_back(v);
+      }
+    rounds_without_fewer = flipped < fewest_flipped ? 0 : rounds_without_fewer + 1;
+    fewest_flipped = std::min(fewest_flipped, flipped);
     std::sort(candidates.begin(), candidates.end());
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
     int round_moves = 0;

@@ -147,7 +147,8 @@ Distortion measure_distortion(const embed::RefinableMesh& source, const VertexMa
 /// leaves the fewest of its triangles flipped, or as many with less flipped
 /// image area (so that a cluster comes apart one step at a time), with none
 /// of them above the conformal ratio `worst_allowed` or the largest round it
-/// before. Rounds until nothing moves (at most 50); returns the moves made.
+/// before. Rounds until nothing moves, at most 50, and at most 5 without
+/// fewer flipped triangles; returns the moves made.
 int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, const embed::RefinableMesh& target,
                         const SurfaceLocator& on_target, const std::vector<int>& fixed_vertices, double worst_allowed);
 
