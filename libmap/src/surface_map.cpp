@@ -487,6 +487,13 @@ int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, cons
     for (int v : source.face_vertices(f)) faces_at[v].push_back(f);
   std::vector<char> fixed(n, 0);
   for (int v : fixed_vertices) fixed[v] = 1;
+  // Next to an unmapped vertex (the rim of a disk layout's region) a move
+  // could leave the region: those stay too.
+  for (int f = 0; f < source.num_faces(); ++f) {
+    const auto fv = source.face_vertices(f);
+    if (map.image[fv[0]].face < 0 || map.image[fv[1]].face < 0 || map.image[fv[2]].face < 0)
+      for (int v : fv) fixed[v] = 1;
+  }
   auto is_flipped = [&](int f) { return std::isinf(image_conformal_ratio(source, map, target, f)); };
   // Round v: its flipped triangles, their images' area, and the largest
   // conformal ratio of the others.
@@ -498,12 +505,13 @@ int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, cons
     Star s;
     for (int f : faces_at[v]) {
       const TriangleImage t = triangle_image(source, map, target, f);
-      if (t.state == TriangleImage::State::Flipped) {
+      if (t.state == TriangleImage::State::Unmapped) continue;
+      const Eigen::Vector2d sv = singular_values(t.jacobian);
+      if (t.state == TriangleImage::State::Flipped || !(sv[1] > 0)) {  // flipped as measure_distortion counts it
         ++s.flipped;
         s.flipped_area += t.image_area;
-      } else if (t.state == TriangleImage::State::Mapped) {
-        const Eigen::Vector2d sv = singular_values(t.jacobian);
-        s.worst = std::max(s.worst, sv[1] > 0 ? sv[0] / sv[1] : std::numeric_limits<double>::infinity());
+      } else {
+        s.worst = std::max(s.worst, sv[0] / sv[1]);
       }
     }
     return s;
@@ -517,7 +525,11 @@ int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, cons
   // Rounds that only shrink flipped areas end after a few: the area is a
   // guide, the count is what is wanted.
   int fewest_flipped = std::numeric_limits<int>::max(), rounds_without_fewer = 0;
-  for (int round = 0; round < 50 && rounds_without_fewer < 5; ++round) {
+  // Each point tried costs a closest-point query and its triangles (a few
+  // microseconds): a map folded in tens of thousands of triangles would take
+  // minutes, and is not what this repairs.
+  long long tries_left = 5'000'000;
+  for (int round = 0; round < 50 && rounds_without_fewer < 5 && tries_left > 0; ++round) {
     std::vector<int> candidates;
     int flipped = 0;
     for (int f = 0; f < source.num_faces(); ++f)
@@ -574,6 +586,7 @@ int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, cons
       }
       SurfacePoint best = map.image[v];
       Star best_star = before;
+      tries_left -= static_cast<long long>(tries.size());
       for (const Eigen::Vector3d& p : tries) {
         map.image[v] = on_target.locate(p);
         const Star now = star(v);

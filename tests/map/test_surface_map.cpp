@@ -240,11 +240,12 @@ TEST_CASE("untangle_vertex_map: an image pushed past its neighbour is brought ba
   REQUIRE(map::measure_distortion(sphere, tangled, sphere).flipped_count == tangled_count);
 
   SECTION("free: no triangle stays reversed") {
+    const double worst_before = map::measure_distortion(sphere, tangled, sphere).max_conformal_ratio;
     const int moves = map::untangle_vertex_map(sphere, tangled, sphere, locator, {}, 10);
     REQUIRE(moves >= 1);
     REQUIRE(reversed(tangled) == 0);
     REQUIRE(map::measure_distortion(sphere, tangled, sphere).flipped_count == 0);
-    REQUIRE(map::measure_distortion(sphere, tangled, sphere).max_conformal_ratio <= 10);
+    REQUIRE(map::measure_distortion(sphere, tangled, sphere).max_conformal_ratio <= std::max(10.0, worst_before));
   }
   SECTION("a fixed vertex keeps its image, and nothing gets worse") {
     const map::SurfacePoint kept = tangled.image[0];

@@ -140,15 +140,17 @@ Distortion measure_distortion(const embed::RefinableMesh& source, const VertexMa
                               const embed::RefinableMesh& target);
 
 /// Moves the images of the vertices of flipped triangles (as measure_distortion
-/// judges them) on `target`. Each vertex of one, unless in `fixed_vertices`,
-/// tries a few points (on the way to the mean of its neighbours' images,
-/// round it in the tangent plane, just across the far edge of each of its
-/// flipped triangles; each put onto the surface) and takes the one that
-/// leaves the fewest of its triangles flipped, or as many with less flipped
-/// image area (so that a cluster comes apart one step at a time), with none
-/// of them above the conformal ratio `worst_allowed` or the largest round it
-/// before. Rounds until nothing moves, at most 50, and at most 5 without
-/// fewer flipped triangles; returns the moves made.
+/// judges them) on `target`. Each vertex of one, unless in `fixed_vertices`
+/// or next to an unmapped vertex, tries a few points (on the way to the mean
+/// of its neighbours' images, round it in the tangent plane, just across the
+/// far edge of each of its flipped triangles; each put onto the surface) and
+/// moves to the one that leaves the fewest of its triangles flipped, or as
+/// many with less flipped image area (so that a cluster comes apart one step
+/// at a time), if that is better than where it is and no triangle round it
+/// gets a conformal ratio above max(`worst_allowed`, the largest round it
+/// before). Rounds until nothing moves, at most 50, at most 5 without fewer
+/// flipped triangles, and at most 5 million points tried; returns the moves
+/// made (a vertex may move in several rounds).
 int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, const embed::RefinableMesh& target,
                         const SurfaceLocator& on_target, const std::vector<int>& fixed_vertices, double worst_allowed);
 
