@@ -115,9 +115,7 @@ public:
                           : keep_ ? embed::OrientationPolicy::Keep
                                   : embed::OrientationPolicy::Auto;
     options.fit_layout_to_target = fit_;
-    options.snap = snap_ == "vertices" ? embed::LayoutSnap::Vertices
-                   : snap_ == "limit"  ? embed::LayoutSnap::LimitPoints
-                                       : embed::LayoutSnap::Auto;
+    options.snap = embed::layout_snap_named(snap_);
     return options;
   }
 

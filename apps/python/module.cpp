@@ -107,7 +107,7 @@ struct Settings {
   int threads = 0;
   std::string orientation = "auto";
   bool fit_layout = false;
-  std::string snap = "auto";  ///< "auto", "vertices" or "limit" (checked in Python)
+  std::string snap = "auto";  ///< embed::layout_snap_named
   bool drop_valence_two = false;  ///< quadmesh's default
   nb::object progress = nb::none();  ///< None or a callable taking a dict
   double progress_interval_s = 0.5;
@@ -121,9 +121,7 @@ struct Settings {
                     : orientation == "keep" ? embed::OrientationPolicy::Keep
                                             : embed::OrientationPolicy::Auto;
     o.fit_layout_to_target = fit_layout;
-    o.snap = snap == "vertices" ? embed::LayoutSnap::Vertices
-             : snap == "limit"  ? embed::LayoutSnap::LimitPoints
-                                : embed::LayoutSnap::Auto;
+    o.snap = embed::layout_snap_named(snap);
     o.drop_valence_two = drop_valence_two;
     return o;
   }

@@ -58,6 +58,13 @@ double opposed_area_fraction_as_used(const Problem& problem) {
   return problem.layout_flipped ? 1 - problem.opposed_area_fraction : problem.opposed_area_fraction;
 }
 
+LayoutSnap layout_snap_named(const std::string& name) {
+  if (name == "auto") return LayoutSnap::Auto;
+  if (name == "vertices") return LayoutSnap::Vertices;
+  if (name == "limit") return LayoutSnap::LimitPoints;
+  throw InputError("snap must be auto, vertices or limit, got '" + name + "'");
+}
+
 Problem load_problem(const ProblemOptions& options) {
   PolygonSoup target = read_polygon_soup(options.target_path);
   return make_problem(std::move(target), read_polygon_soup(options.layout_path), options);

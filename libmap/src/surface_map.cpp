@@ -412,12 +412,9 @@ Eigen::Vector2d singular_values(const Eigen::Matrix2d& j) {
   return {std::sqrt((frobenius + root) / 2), std::sqrt(std::max(0.0, (frobenius - root) / 2))};
 }
 
-/// The conformal ratio s1 / s2 of a triangle's image (as measure_distortion
-/// judges it): infinity if flipped, 1 if not mapped at all.
-double image_conformal_ratio(const embed::RefinableMesh& source, const VertexMap& map,
-                             const embed::RefinableMesh& target, int f) {
-  const TriangleImage t = triangle_image(source, map, target, f);
-  if (t.state == TriangleImage::State::Unmapped) return 1;
+/// The conformal ratio s1 / s2 of a mapped triangle's image; infinity where
+/// measure_distortion counts it flipped (also when s2 is 0).
+double conformal_ratio(const TriangleImage& t) {
   if (t.state == TriangleImage::State::Flipped) return std::numeric_limits<double>::infinity();
   const Eigen::Vector2d s = singular_values(t.jacobian);
   return s[1] > 0 ? s[0] / s[1] : std::numeric_limits<double>::infinity();
@@ -494,7 +491,10 @@ int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, cons
     if (map.image[fv[0]].face < 0 || map.image[fv[1]].face < 0 || map.image[fv[2]].face < 0)
       for (int v : fv) fixed[v] = 1;
   }
-  auto is_flipped = [&](int f) { return std::isinf(image_conformal_ratio(source, map, target, f)); };
+  auto is_flipped = [&](int f) {
+    const TriangleImage t = triangle_image(source, map, target, f);
+    return t.state != TriangleImage::State::Unmapped && std::isinf(conformal_ratio(t));
+  };
   // Round v: its flipped triangles, their images' area, and the largest
   // conformal ratio of the others.
   struct Star {
@@ -506,12 +506,12 @@ int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, cons
     for (int f : faces_at[v]) {
       const TriangleImage t = triangle_image(source, map, target, f);
       if (t.state == TriangleImage::State::Unmapped) continue;
-      const Eigen::Vector2d sv = singular_values(t.jacobian);
-      if (t.state == TriangleImage::State::Flipped || !(sv[1] > 0)) {  // flipped as measure_distortion counts it
+      const double r = conformal_ratio(t);
+      if (std::isinf(r)) {
         ++s.flipped;
         s.flipped_area += t.image_area;
       } else {
-        s.worst = std::max(s.worst, sv[0] / sv[1]);
+        s.worst = std::max(s.worst, r);
       }
     }
     return s;

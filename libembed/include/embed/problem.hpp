@@ -25,6 +25,10 @@ enum class LayoutSnap {
   LimitPoints,  ///< its Catmull-Clark limit point (a subdivision control mesh round the target)
 };
 
+/// The LayoutSnap named "auto", "vertices" or "limit" (the apps' --snap, Python's snap=).
+/// @throw InputError for any other name.
+LayoutSnap layout_snap_named(const std::string& name);
+
 struct ProblemOptions {
   std::string target_path;
   std::string layout_path;
