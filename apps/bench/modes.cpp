@@ -145,7 +145,9 @@ void run_map(const std::string& data, const std::string& filter, const std::stri
     const double embed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     map::CrossParameterization m;
     try {
-      m = map::cross_parameterize(na, pa.target, nb, pb.target);
+      map::MapSettings settings;
+      settings.progress = [&](const std::string& line) { std::fprintf(stderr, "[%s] %s\n", p.name.c_str(), line.c_str()); };
+      m = map::cross_parameterize(na, pa.target, nb, pb.target, settings);
     } catch (const std::exception& e) {
       std::printf("%-66s map failed: %s\n", p.name.c_str(), e.what());
       continue;

@@ -37,11 +37,13 @@ goes to the point of B with the same domain coordinates. A's chart is then
 optimized for the conformal distortion of the map A -> B itself, no
 triangle of either chart ever inverting; of that map and the one through
 the plain Tutte charts, the one with fewer flipped triangles is kept
-(report.json: optimization.kept). Last, the vertex maps are untangled: each
+(report.json: optimization.kept). Then the vertex maps are untangled: each
 vertex of a flipped triangle moves on the other surface to a nearby point
-where fewer of its triangles flip (report.json: untangling). Progress goes
-to stderr. Landmarks map
-exactly onto landmarks. Layout vertex i sits on line i of
+where fewer of its triangles flip (report.json: untangling). Last, they are
+relaxed on the surfaces for lower distortion, no triangle flipping
+(report.json: relaxation); they then leave the overlay, the exact map of the
+charts, by the shifts reported there (--no-relax: they stay on it). Progress
+goes to stderr. Landmarks map exactly onto landmarks. Layout vertex i sits on line i of
 --landmarks-a / --landmarks-b, or on the nearest vertex of the layout's own
 vertex positions (--layout for A, --layout-b for B: a layout with the same
 faces but positions on B).
@@ -98,7 +100,7 @@ int main(int argc, char** argv) {
   CLI::App app{kDescription, "crossparam"};
   std::vector<std::string> models;
   std::string layout, layout_b, landmarks_a, landmarks_b, out_dir, algo = "bnb";
-  bool no_smooth = false, preview = false, quiet = false, force = false;
+  bool no_smooth = false, no_relax = false, preview = false, quiet = false, force = false;
   embed::EmbedSettings settings;
   app.add_option("--layout", layout, "layout mesh (its vertex positions place the landmarks on A)")->required();
   app.add_option("models", models, "A B: the two triangle meshes")->expected(2)->required();
@@ -115,6 +117,8 @@ int main(int argc, char** argv) {
   app.add_option("--threads", settings.branch_and_bound.threads, "bnb: worker threads, 0 = all")
       ->check(CLI::Range(0, 256));
   app.add_flag("--no-smooth", no_smooth, "map through the shortest paths (default: smooth them first)");
+  app.add_flag("--no-relax", no_relax,
+               "keep the vertex maps on the overlay (default: relax them for lower distortion)");
   double distortion_max = 10;
   app.add_option("--distortion-max", distortion_max,
                  "distortion.png: conformal ratio at the top of the colour scale (and above)")
@@ -180,6 +184,7 @@ int main(int argc, char** argv) {
     const bool was_interrupted = a.embedded.interrupted || b.embedded.interrupted;
     map::MapSettings map_settings;
     map_settings.overlay = true;
+    if (no_relax) map_settings.relaxation.max_sweeps = 0;
     map_settings.progress = [&](const std::string& line) { say(line); };
     const map::CrossParameterization m =
         map::cross_parameterize(a.network, a.problem.target, b.network, b.problem.target, map_settings);

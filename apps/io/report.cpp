@@ -272,6 +272,11 @@ Json mapped_model_json(const MappedModel& model, const std::string& algorithm) {
 
 }  // namespace
 
+Json relaxation_json(const map::VertexMapRelaxation& r) {
+  return {{"sweeps", r.sweeps},           {"moves", r.moves},           {"energy_before", r.energy_before},
+          {"energy_after", r.energy_after}, {"mean_shift", r.mean_shift}, {"max_shift", r.max_shift}};
+}
+
 Json crossparam_report(const map::CrossParameterization& m, const MappedModel& a, const MappedModel& b,
                        const std::string& algorithm, bool preview, bool rendered) {
   Json report = {{"version", LE_VERSION},
@@ -284,6 +289,8 @@ Json crossparam_report(const map::CrossParameterization& m, const MappedModel& a
                    {"rounds", m.rounds},
                    {"kept", m.optimized ? "optimized" : "tutte"}}},
                  {"untangling", {{"flipped_before", m.flipped_before_untangling}, {"moves", m.untangling_moves}}},
+                 {"relaxation",
+                  {{"a_to_b", relaxation_json(m.relaxation_a_to_b)}, {"b_to_a", relaxation_json(m.relaxation_b_to_a)}}},
                  {"map_s", m.seconds}};
   if (!m.overlay_problem.empty()) report["overlay_problem"] = m.overlay_problem;
   report["a"] = mapped_model_json(a, algorithm);

@@ -474,7 +474,8 @@ nb::dict distortion_summary(const map::Distortion& d) {
 }
 
 nb::tuple crossparam_call(const Mesh& layout, const Mesh& layout_b, const Mesh& a, const Mesh& b,
-                          const Settings& settings_a, const Settings& settings_b, bool smooth, bool overlay) {
+                          const Settings& settings_a, const Settings& settings_b, bool smooth, bool overlay,
+                          bool relax) {
   std::unique_ptr<Embedded> models[2];
   for (int k = 0; k < 2; ++k) {
     const Mesh& target = k == 0 ? a : b;
@@ -500,6 +501,7 @@ nb::tuple crossparam_call(const Mesh& layout, const Mesh& layout_b, const Mesh& 
     nb::gil_scoped_release release;
     map::MapSettings map_settings;
     map_settings.overlay = overlay;
+    if (!relax) map_settings.relaxation.max_sweeps = 0;
     m = map::cross_parameterize(ma.network, ma.problem.target, mb.network, mb.problem.target, map_settings);
   }
   nb::dict figures;
@@ -516,6 +518,18 @@ nb::tuple crossparam_call(const Mesh& layout, const Mesh& layout_b, const Mesh& 
   untangling["flipped_before"] = m->flipped_before_untangling;
   untangling["moves"] = m->untangling_moves;
   figures["untangling"] = untangling;
+  nb::dict relaxation;
+  for (const auto& [name, r] : {std::pair{"a_to_b", &m->relaxation_a_to_b}, std::pair{"b_to_a", &m->relaxation_b_to_a}}) {
+    nb::dict d;
+    d["sweeps"] = r->sweeps;
+    d["moves"] = r->moves;
+    d["energy_before"] = r->energy_before;
+    d["energy_after"] = r->energy_after;
+    d["mean_shift"] = r->mean_shift;
+    d["max_shift"] = r->max_shift;
+    relaxation[name] = d;
+  }
+  figures["relaxation"] = relaxation;
   if (!m->overlay_problem.empty()) figures["overlay_problem"] = m->overlay_problem;
   figures["map_s"] = m->seconds;
   figures["a"] = ma.summary;

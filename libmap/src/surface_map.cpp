@@ -375,6 +375,15 @@ struct TriangleImage {
   double source_area = 0, image_area = 0;
 };
 
+/// A triangle's edge vectors u, w in its own orthonormal frame (x along u),
+/// as the columns of a matrix of positive determinant.
+Eigen::Matrix2d edge_frame(const Eigen::Vector3d& u, const Eigen::Vector3d& w) {
+  const Eigen::Vector3d x = u.normalized(), y = (u.cross(w)).cross(u).normalized();
+  Eigen::Matrix2d m;
+  m << u.dot(x), w.dot(x), u.dot(y), w.dot(y);
+  return m;
+}
+
 TriangleImage triangle_image(const embed::RefinableMesh& source, const VertexMap& map,
                              const embed::RefinableMesh& target, int f) {
   TriangleImage t;
@@ -394,14 +403,8 @@ TriangleImage triangle_image(const embed::RefinableMesh& source, const VertexMap
     t.state = TriangleImage::State::Flipped;
     return t;
   }
-  auto frame = [](const Eigen::Vector3d& u, const Eigen::Vector3d& w) {
-    const Eigen::Vector3d x = u.normalized(), y = (u.cross(w)).cross(u).normalized();
-    Eigen::Matrix2d m;
-    m << u.dot(x), w.dot(x), u.dot(y), w.dot(y);
-    return m;
-  };
   t.state = TriangleImage::State::Mapped;
-  t.jacobian = frame(f1, f2) * frame(e1, e2).inverse();
+  t.jacobian = edge_frame(f1, f2) * edge_frame(e1, e2).inverse();
   return t;
 }
 
@@ -476,21 +479,39 @@ Distortion measure_distortion(const embed::RefinableMesh& source, const VertexMa
   return d;
 }
 
-int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, const embed::RefinableMesh& target,
-                        const SurfaceLocator& on_target, const std::vector<int>& fixed_vertices, double worst_allowed) {
+namespace {
+
+/// The faces round each source vertex, and which vertices a repair of the
+/// vertex map must leave where they are.
+struct VertexStars {
+  std::vector<std::vector<int>> faces_at;
+  std::vector<char> fixed;
+};
+
+VertexStars vertex_stars(const embed::RefinableMesh& source, const VertexMap& map,
+                         const std::vector<int>& fixed_vertices) {
   const int n = source.num_vertices();
-  std::vector<std::vector<int>> faces_at(n);
+  VertexStars stars{std::vector<std::vector<int>>(n), std::vector<char>(n, 0)};
   for (int f = 0; f < source.num_faces(); ++f)
-    for (int v : source.face_vertices(f)) faces_at[v].push_back(f);
-  std::vector<char> fixed(n, 0);
-  for (int v : fixed_vertices) fixed[v] = 1;
+    for (int v : source.face_vertices(f)) stars.faces_at[v].push_back(f);
+  for (int v : fixed_vertices) stars.fixed[v] = 1;
   // Next to an unmapped vertex (the rim of a disk layout's region) a move
   // could leave the region: those stay too.
   for (int f = 0; f < source.num_faces(); ++f) {
     const auto fv = source.face_vertices(f);
     if (map.image[fv[0]].face < 0 || map.image[fv[1]].face < 0 || map.image[fv[2]].face < 0)
-      for (int v : fv) fixed[v] = 1;
+      for (int v : fv) stars.fixed[v] = 1;
   }
+  return stars;
+}
+
+}  // namespace
+
+int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, const embed::RefinableMesh& target,
+                        const SurfaceLocator& on_target, const std::vector<int>& fixed_vertices, double worst_allowed) {
+  const VertexStars stars = vertex_stars(source, map, fixed_vertices);
+  const auto& faces_at = stars.faces_at;
+  const auto& fixed = stars.fixed;
   auto is_flipped = [&](int f) {
     const TriangleImage t = triangle_image(source, map, target, f);
     return t.state != TriangleImage::State::Unmapped && std::isinf(conformal_ratio(t));
@@ -602,6 +623,219 @@ int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, cons
     if (round_moves == 0) break;
   }
   return moves;
+}
+
+namespace {
+
+/// The star of one image vertex flattened into the tangent plane at its
+/// image: per triangle round it, J(x) = J0 - x h^T is the Jacobian of the
+/// triangle's map when the vertex's image moves to x in that plane (its
+/// neighbours' images held). The energy is relaxation_energy's, weighted by
+/// the source triangles' areas.
+struct FlatStar {
+  struct Triangle {
+    Eigen::Matrix2d j0;
+    Eigen::Vector2d h;
+    double weight;
+  };
+  std::vector<Triangle> triangles;
+  double area_weight = 0, scale_squared = 1;
+
+  /// Infinity where a triangle folds in the plane.
+  double energy(const Eigen::Vector2d& x) const {
+    double e = 0;
+    for (const Triangle& t : triangles) {
+      const Eigen::Matrix2d j = t.j0 - x * t.h.transpose();
+      const double det = j.determinant();
+      if (!(det > 0)) return std::numeric_limits<double>::infinity();
+      e += t.weight * (j.squaredNorm() / det + area_weight * (det / scale_squared + scale_squared / det));
+    }
+    return e;
+  }
+  Eigen::Vector2d gradient(const Eigen::Vector2d& x) const {
+    Eigen::Vector2d g = Eigen::Vector2d::Zero();
+    for (const Triangle& t : triangles) {
+      const Eigen::Matrix2d j = t.j0 - x * t.h.transpose();
+      const double det = j.determinant(), frobenius = j.squaredNorm();
+      Eigen::Matrix2d cofactor;
+      cofactor << j(1, 1), -j(1, 0), -j(0, 1), j(0, 0);
+      // d|J|^2/dx = -2 J h, d det/dx = -cof(J) h.
+      g += t.weight * ((-2 * j * t.h * det + frobenius * cofactor * t.h) / (det * det) -
+                       area_weight * (1 / scale_squared - scale_squared / (det * det)) * cofactor * t.h);
+    }
+    return g;
+  }
+};
+
+/// Newton's method on the flat star from x = 0 (a Hessian by differences of
+/// the gradient, a gradient step where it is not positive definite), each
+/// step at most `spacing` long and backtracked until the energy falls.
+Eigen::Vector2d minimize_flat_star(const FlatStar& star, double spacing) {
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();
+  double e = star.energy(x);
+  const double eps = 1e-5 * spacing;
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    const Eigen::Vector2d g = star.gradient(x);
+    if (!(g.norm() > 0)) break;
+    Eigen::Matrix2d hessian;
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::Vector2d dx = eps * Eigen::Vector2d::Unit(k);
+      hessian.col(k) = (star.gradient(x + dx) - star.gradient(x - dx)) / (2 * eps);
+    }
+    hessian = 0.5 * (hessian + hessian.transpose()).eval();
+    Eigen::Vector2d d;
+    if (hessian.determinant() > 0 && hessian.trace() > 0)
+      d = -hessian.inverse() * g;
+    else
+      d = -0.25 * spacing / g.norm() * g;
+    if (d.norm() > spacing) d *= spacing / d.norm();
+    bool stepped = false;
+    for (double t = 1; t > 1e-4; t /= 2) {
+      const double now = star.energy(x + t * d);
+      if (now < e + 1e-4 * t * g.dot(d)) {
+        x += t * d;
+        e = now;
+        stepped = true;
+        break;
+      }
+    }
+    if (!stepped || d.norm() < 1e-6 * spacing) break;
+  }
+  return x;
+}
+
+}  // namespace
+
+VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexMap& map,
+                                     const embed::RefinableMesh& target, const SurfaceLocator& on_target,
+                                     const std::vector<int>& fixed_vertices, const VertexMapRelaxSettings& settings) {
+  const VertexStars stars = vertex_stars(source, map, fixed_vertices);
+  // The measured energy, on the surfaces: per triangle its source area times
+  // s1/s2 + s2/s1 + w (a + 1/a), a = s1 s2 over the map's overall area scale
+  // (MIPS alone lets the areas drift far), infinite where
+  // measure_distortion counts the triangle flipped.
+  double source_area = 0, image_area = 0;
+  for (int f = 0; f < source.num_faces(); ++f) {
+    const TriangleImage t = triangle_image(source, map, target, f);
+    if (t.state != TriangleImage::State::Mapped) continue;
+    source_area += t.source_area;
+    image_area += t.image_area;
+  }
+  const double scale_squared = source_area > 0 && image_area > 0 ? image_area / source_area : 1.0;
+  struct Energy {
+    double energy = 0, worst_ratio = 1;
+  };
+  // Adds triangle f to e; returns its source area.
+  auto measure = [&](int f, Energy& e) {
+    const TriangleImage t = triangle_image(source, map, target, f);
+    const double r = conformal_ratio(t);
+    if (std::isinf(r)) {
+      e.energy = std::numeric_limits<double>::infinity();
+      return t.source_area;
+    }
+    const Eigen::Vector2d s = singular_values(t.jacobian);
+    const double a = s[0] * s[1] / scale_squared;
+    e.energy += t.source_area * (r + 1 / r + settings.area_weight * (a + 1 / a));
+    e.worst_ratio = std::max(e.worst_ratio, r);
+    return t.source_area;
+  };
+  auto star = [&](int v) {
+    Energy e;
+    for (int f : stars.faces_at[v]) measure(f, e);
+    return e;
+  };
+  // Per source area, and the largest conformal ratio.
+  auto total_energy = [&] {
+    Energy total;
+    double area = 0;
+    for (int f = 0; f < source.num_faces(); ++f) {
+      Energy e;
+      const double triangle_area = measure(f, e);
+      if (std::isinf(e.energy)) continue;  // unmapped, or flipped: the untangling's
+      total.energy += e.energy;
+      total.worst_ratio = std::max(total.worst_ratio, e.worst_ratio);
+      area += triangle_area;
+    }
+    if (area > 0) total.energy /= area;
+    return total;
+  };
+  const Energy start_energy = total_energy();
+  const double worst_allowed = std::min(settings.worst_floor, start_energy.worst_ratio);
+  VertexMapRelaxation result;
+  result.energy_before = result.energy_after = start_energy.energy;
+  const std::vector<SurfacePoint> start_images = map.image;
+  const int n = source.num_vertices();
+  for (int sweep = 0; sweep < settings.max_sweeps; ++sweep) {
+    int sweep_moves = 0;
+    for (int v = 0; v < n; ++v) {
+      if (stars.fixed[v] || map.image[v].face < 0 || stars.faces_at[v].empty()) continue;
+      const Energy before = star(v);
+      if (std::isinf(before.energy)) continue;
+      const SurfacePoint start = map.image[v];
+      const Eigen::Vector3d p = position(target, start);
+      const Eigen::Vector3d normal = target.face_area_normal(start.face).normalized();
+      const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+      FlatStar flat;
+      flat.area_weight = settings.area_weight;
+      flat.scale_squared = scale_squared;
+      double spacing = 0;
+      for (int f : stars.faces_at[v]) {
+        const auto fv = source.face_vertices(f);
+        const int k = static_cast<int>(std::find(fv.begin(), fv.end(), v) - fv.begin());
+        const int a = fv[(k + 1) % 3], b = fv[(k + 2) % 3];
+        const Eigen::Vector3d qa = position(target, map.image[a]) - p, qb = position(target, map.image[b]) - p;
+        const Eigen::Vector3d ea = source.position(a) - source.position(v), eb = source.position(b) - source.position(v);
+        const Eigen::Matrix2d s_inverse = edge_frame(ea, eb).inverse();
+        Eigen::Matrix2d image_edges;
+        image_edges << qa.dot(t1), qb.dot(t1), qa.dot(t2), qb.dot(t2);
+        flat.triangles.push_back(
+            {image_edges * s_inverse, s_inverse.transpose() * Eigen::Vector2d::Ones(), 0.5 * ea.cross(eb).norm()});
+        spacing += qa.norm() + qb.norm();
+      }
+      spacing /= 2.0 * stars.faces_at[v].size();
+      // The tangent plane may fold what the surface does not (or the
+      // reverse); the measured energy on the surface decides.
+      if (!(spacing > 0) || std::isinf(flat.energy(Eigen::Vector2d::Zero()))) continue;
+      const Eigen::Vector2d x = minimize_flat_star(flat, spacing);
+      if (!(x.norm() > 1e-6 * spacing)) continue;
+      // Each vertex's minimum with its neighbours held undershoots the
+      // minimum of all together; going past it first (over-relaxation)
+      // needed a third fewer sweeps on cat/horse (docs/BENCHMARKS.md).
+      bool moved = false;
+      for (double scale : {1.7, 1.0, 0.5, 0.25}) {
+        map.image[v] = on_target.locate(p + scale * (x[0] * t1 + x[1] * t2));
+        const Energy now = star(v);
+        if (now.energy < before.energy && now.worst_ratio <= std::max(before.worst_ratio, worst_allowed)) {
+          moved = true;
+          break;
+        }
+      }
+      if (!moved) map.image[v] = start;
+      sweep_moves += moved;
+    }
+    result.moves += sweep_moves;
+    ++result.sweeps;
+    const double energy = total_energy().energy;
+    const double gain = result.energy_after - energy;
+    result.energy_after = energy;
+    if (sweep_moves == 0 || !(gain > settings.relative_tolerance * energy)) break;
+  }
+  Eigen::Vector3d lo = target.position(0), hi = lo;
+  for (int v = 0; v < target.num_vertices(); ++v) {
+    lo = lo.cwiseMin(target.position(v));
+    hi = hi.cwiseMax(target.position(v));
+  }
+  const double diagonal = (hi - lo).norm();
+  int mapped = 0;
+  for (int v = 0; v < n; ++v) {
+    if (map.image[v].face < 0) continue;
+    const double shift = (position(target, map.image[v]) - position(target, start_images[v])).norm() / diagonal;
+    result.mean_shift += shift;
+    result.max_shift = std::max(result.max_shift, shift);
+    ++mapped;
+  }
+  if (mapped > 0) result.mean_shift /= mapped;
+  return result;
 }
 
 namespace {
@@ -797,6 +1031,21 @@ CrossParameterization cross_parameterize(const embed::PathNetwork& a, const embe
     say("map: untangled, " + std::to_string(result.flipped_before_untangling) + " -> " +
         std::to_string(flipped(result)) + " flipped triangles in " + std::to_string(result.untangling_moves) +
         " moves");
+  }
+
+  if (settings.relaxation.max_sweeps > 0) {
+    result.relaxation_a_to_b =
+        relax_vertex_map(a_mesh, result.a_to_b, b_mesh, b_side.locator, a.landmarks, settings.relaxation);
+    result.relaxation_b_to_a =
+        relax_vertex_map(b_mesh, result.b_to_a, a_mesh, a_side.locator, b.landmarks, settings.relaxation);
+    result.distortion_a_to_b = measure_distortion(a_mesh, result.a_to_b, b_mesh);
+    result.distortion_b_to_a = measure_distortion(b_mesh, result.b_to_a, a_mesh);
+    auto summary = [](const VertexMapRelaxation& r) {
+      return "energy " + std::to_string(r.energy_before) + " -> " + std::to_string(r.energy_after) + " in " +
+             std::to_string(r.sweeps) + " sweeps";
+    };
+    say("map: vertex maps relaxed, A -> B " + summary(result.relaxation_a_to_b) + ", B -> A " +
+        summary(result.relaxation_b_to_a));
   }
 
   if (settings.overlay) {

@@ -1,4 +1,5 @@
 // End-to-end tests of the `crossparam` program: outputs, the map file, refusals.
+#include "embed/polygon_soup.hpp"
 #include "embed/refinable_mesh.hpp"
 #include "embed/shapes.hpp"
 #include "map/surface_map.hpp"
@@ -80,6 +81,11 @@ TEST_CASE("crossparam: a sphere and its stretch, every output and the map file",
   REQUIRE(report["flipped_triangles"] == 0);
   REQUIRE(report["untangling"]["flipped_before"] == 0);  // the charts' map needed no repair here
   REQUIRE(report["untangling"]["moves"] == 0);
+  for (const char* side : {"a_to_b", "b_to_a"}) {
+    const auto& relaxation = report["relaxation"][side];
+    REQUIRE(relaxation["energy_after"].get<double>() <= relaxation["energy_before"].get<double>());
+    REQUIRE(relaxation["max_shift"].get<double>() >= relaxation["mean_shift"].get<double>());
+  }
   REQUIRE(report["a_to_b"]["mean_conformal_ratio"].get<double>() >= 1.0);
   REQUIRE(report["optimization"]["energy_final"].get<double>() <= report["optimization"]["energy_start"].get<double>());
 
@@ -110,6 +116,34 @@ TEST_CASE("crossparam: a sphere and its stretch, every output and the map file",
   const auto& prim = model.meshes.at(0).primitives.at(0);
   REQUIRE(model.accessors[prim.attributes.at("TEXCOORD_0")].count == p.stretched.points.size());
   REQUIRE(model.images.size() == 1);
+}
+
+TEST_CASE("crossparam --no-relax: the vertex maps are the overlay's", "[apps]") {
+  TempDir dir;
+  const Pair p = make_pair(dir);
+  const std::string out = dir.file("out");
+  const auto r = run("--layout " + p.layout + " " + p.a + " " + p.b + " --landmarks-a " + p.landmarks +
+                         " --landmarks-b " + p.landmarks + " --algo praun --no-relax --out " + out,
+                     dir);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto report = read_report(out);
+  REQUIRE(report["relaxation"]["a_to_b"]["sweeps"] == 0);
+  REQUIRE(report["relaxation"]["b_to_a"]["max_shift"] == 0);
+  // Each vertex of A is an overlay vertex, and its point on B there is the
+  // vertex map's image (no untangling was needed: report above).
+  REQUIRE(report["untangling"]["moves"] == 0);
+  const embed::PolygonSoup on_a = embed::read_polygon_soup((fs::path(out) / "overlay.obj").string());
+  const embed::PolygonSoup on_b = embed::read_polygon_soup((fs::path(out) / "overlay_on_b.obj").string());
+  const auto m = map::read_map((fs::path(out) / "map.txt").string());
+  const RefinableMesh b_mesh(p.stretched);
+  for (size_t v = 0; v < p.sphere.points.size(); ++v) {
+    size_t nearest = 0;
+    for (size_t i = 1; i < on_a.points.size(); ++i)
+      if ((on_a.points[i] - p.sphere.points[v]).norm() < (on_a.points[nearest] - p.sphere.points[v]).norm()) nearest = i;
+    REQUIRE((on_a.points[nearest] - p.sphere.points[v]).norm() < 1e-6);  // OBJ's printed precision
+    REQUIRE((on_b.points[nearest] - map::position(b_mesh, m.a_to_b.image[v])).norm() < 1e-6);
+  }
 }
 
 TEST_CASE("crossparam: refusals exit with 2 and write nothing", "[apps]") {

@@ -202,6 +202,13 @@ TEST_CASE("cross_parameterize: a sphere onto a bumpy sphere, optimized and overl
   REQUIRE(m.energy_final < m.energy_start);
   // The optimized map is the one kept (and overlaid) here.
   REQUIRE(m.optimized);
+  // Its vertex maps relaxed, they still tile the other surface once.
+  for (const auto* r : {&m.relaxation_a_to_b, &m.relaxation_b_to_a}) {
+    REQUIRE(r->moves > 0);
+    REQUIRE(r->energy_after < r->energy_before);
+  }
+  REQUIRE(image_area(a.mesh, m.a_to_b, b.mesh) == Approx(total_area(b.mesh)).epsilon(0.01));
+  REQUIRE(image_area(b.mesh, m.b_to_a, a.mesh) == Approx(total_area(a.mesh)).epsilon(0.01));
   check_overlay(m.overlay, a.mesh, b.mesh);
   // Landmarks are overlay vertices on both surfaces at once.
   for (int l : landmarks) {
@@ -258,6 +265,73 @@ TEST_CASE("untangle_vertex_map: an image pushed past its neighbour is brought ba
     REQUIRE(map::untangle_vertex_map(sphere, identity, sphere, locator, {}, 10) == 0);
     for (int v = 0; v < sphere.num_vertices(); ++v)
       REQUIRE((map::position(sphere, identity.image[v]) - sphere.position(v)).norm() < 1e-12);
+  }
+}
+
+TEST_CASE("relax_vertex_map: a jittered identity relaxes back towards the identity", "[map]") {
+  const RefinableMesh sphere(shapes::icosphere(8));
+  const map::SurfaceLocator locator(sphere);
+  map::VertexMap identity;
+  for (int v = 0; v < sphere.num_vertices(); ++v) identity.image.push_back(locator.locate(sphere.position(v)));
+  // Every image moved in its tangent plane by a fifth of an edge in a
+  // direction of its own (deterministic), which flips nothing: the identity
+  // is the exact minimum of the energy (every triangle maps isometrically),
+  // so the relaxation must head back to it.
+  const double edge = (sphere.position(sphere.to_vertex(sphere.out_halfedge(0))) - sphere.position(0)).norm();
+  map::VertexMap jittered = identity;
+  for (int v = 0; v < sphere.num_vertices(); ++v) {
+    const Eigen::Vector3d n = sphere.position(v).normalized(), t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    const double angle = 2.399963 * v;  // the golden angle: directions spread round
+    jittered.image[v] =
+        locator.locate(sphere.position(v) + 0.2 * edge * (std::cos(angle) * t1 + std::sin(angle) * t2));
+  }
+  auto distance_to_identity = [&](const map::VertexMap& m) {
+    double sum = 0;
+    for (int v = 0; v < sphere.num_vertices(); ++v) sum += (map::position(sphere, m.image[v]) - sphere.position(v)).norm();
+    return sum / sphere.num_vertices();
+  };
+  auto reversed = [&](const map::VertexMap& m) {  // against the sphere's own normal
+    int count = 0;
+    for (int f = 0; f < sphere.num_faces(); ++f) {
+      const auto v = sphere.face_vertices(f);
+      const Eigen::Vector3d p0 = map::position(sphere, m.image[v[0]]), p1 = map::position(sphere, m.image[v[1]]),
+                            p2 = map::position(sphere, m.image[v[2]]);
+      count += !((p1 - p0).cross(p2 - p0).dot(p0 + p1 + p2) > 0);
+    }
+    return count;
+  };
+  REQUIRE(reversed(jittered) == 0);
+  const double jitter = distance_to_identity(jittered);
+  const double worst_before = map::measure_distortion(sphere, jittered, sphere).max_conformal_ratio;
+  const std::vector<int> fixed = {0, 5, 17, 40, 71};
+
+  SECTION("the energy falls and the images come back, the fixed ones staying") {
+    const map::VertexMap start = jittered;
+    const map::VertexMapRelaxation r = map::relax_vertex_map(sphere, jittered, sphere, locator, fixed);
+    INFO("energy " << r.energy_before << " -> " << r.energy_after << " in " << r.sweeps << " sweeps; distance "
+                   << jitter << " -> " << distance_to_identity(jittered));
+    REQUIRE(r.moves > 0);
+    REQUIRE(r.energy_after < r.energy_before);
+    // 2.2 = 2 + 2 * area_weight: isometric everywhere. Most of the excess
+    // goes; what stays is a smooth slide of the images (measured 0.0018 of
+    // 0.13 excess left, half the distance), which costs the energy little
+    // and the sweeps a long time.
+    REQUIRE(r.energy_after >= 2.2 - 1e-9);
+    REQUIRE(r.energy_after - 2.2 < 0.1 * (r.energy_before - 2.2));
+    REQUIRE(distance_to_identity(jittered) < jitter);
+    REQUIRE(reversed(jittered) == 0);
+    REQUIRE(map::measure_distortion(sphere, jittered, sphere).max_conformal_ratio <= worst_before);
+    for (int v : fixed) {
+      REQUIRE(jittered.image[v].face == start.image[v].face);
+      REQUIRE(jittered.image[v].barycentric == start.image[v].barycentric);
+    }
+    REQUIRE(r.max_shift > 0);
+  }
+  SECTION("the identity itself is left as it is") {
+    const map::VertexMapRelaxation r = map::relax_vertex_map(sphere, identity, sphere, locator, fixed);
+    REQUIRE(r.moves == 0);
+    REQUIRE(r.energy_before == Approx(2.2).epsilon(1e-9));
+    REQUIRE(distance_to_identity(identity) < 1e-12);
   }
 }
 

@@ -30,6 +30,9 @@ def test_matches_the_report_of_the_command_line(tmp_path, pair):
     for key, value in report["optimization"].items():
         assert pair.optimization[key] == (value if isinstance(value, str) else pytest.approx(value, rel=1e-9)), key
     assert pair.report["untangling"] == report["untangling"]
+    for side in ("a_to_b", "b_to_a"):
+        for key, value in report["relaxation"][side].items():
+            assert pair.report["relaxation"][side][key] == pytest.approx(value, rel=1e-9), (side, key)
     assert pair.report["a"]["cost"] == pytest.approx(report["a"]["cost"], rel=1e-12)
     assert pair.report["b"]["cost"] == pytest.approx(report["b"]["cost"], rel=1e-12)
 
@@ -94,22 +97,67 @@ def mesh_area(v, f):
     return 0.5 * np.linalg.norm(np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]]), axis=1).sum()
 
 
-def test_overlay_covers_both_surfaces_and_agrees_with_the_vertex_map(pair):
+@pytest.fixture(scope="module")
+def unrelaxed():
+    shared(A), shared(B)
+    return le.crossparam(A / "layout_cube.obj", A / "target.obj", B / "target.obj", landmarks_a=A / "landmarks_cube.vts",
+                         landmarks_b=B / "landmarks_cube.vts", threads=1, relax=False)
+
+
+def test_overlay_covers_both_surfaces_and_agrees_with_the_unrelaxed_vertex_map(unrelaxed):
     va, fa = le.read_mesh(A / "target.obj")
     vb, fb = le.read_mesh(B / "target.obj")
-    faces, on_a, on_b = pair.overlay
+    faces, on_a, on_b = unrelaxed.overlay
     assert len(on_a) == len(on_b) > len(va) and len(faces) > len(fa)
     # Its pieces tile each surface: their areas add up to the surface's.
     assert polygon_areas(on_a, faces) == pytest.approx(mesh_area(va, fa), rel=1e-9)
     assert polygon_areas(on_b, faces) == pytest.approx(mesh_area(vb, fb), rel=1e-9)
     # Every vertex of A is an overlay vertex (to rounding), and there its
     # point on B is the vertex map's image.
-    images = pair.a_vertices_on_b
+    images = unrelaxed.a_vertices_on_b
     for v in range(len(va)):
         distance = np.linalg.norm(on_a - va[v], axis=1)
         i = int(np.argmin(distance))
         assert distance[i] < 1e-12, v
         assert np.linalg.norm(on_b[i] - images[v]) < 1e-9, v
+
+
+def relaxation_energy(source_vertices, faces, images, area_weight=0.1):
+    """The relaxation's energy, computed here from the positions alone: per
+    triangle s1/s2 + s2/s1 + w (a + 1/a) of its map onto the image triangle
+    (a = s1 s2 over the overall area ratio), weighted by source area."""
+    def frame(p):
+        e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+        x = e1 / np.linalg.norm(e1, axis=1)[:, None]
+        n = np.cross(e1, e2)
+        y = np.cross(n, e1)
+        y /= np.linalg.norm(y, axis=1)[:, None]
+        m = np.stack([np.stack([(e1 * x).sum(1), (e2 * x).sum(1)], 1), np.stack([(e1 * y).sum(1), (e2 * y).sum(1)], 1)], 1)
+        return m, 0.5 * np.linalg.norm(n, axis=1)
+    s_frame, s_area = frame(source_vertices[faces])
+    i_frame, i_area = frame(images[faces])
+    s = np.linalg.svd(i_frame @ np.linalg.inv(s_frame), compute_uv=False)
+    r = s[:, 0] / s[:, 1]
+    a = s[:, 0] * s[:, 1] / (i_area.sum() / s_area.sum())
+    return (s_area * (r + 1 / r + area_weight * (a + 1 / a))).sum() / s_area.sum()
+
+
+def test_the_relaxation_lowers_the_distortion_and_moves_as_reported(pair, unrelaxed):
+    va, fa = le.read_mesh(A / "target.obj")
+    vb, _ = le.read_mesh(B / "target.obj")
+    assert pair.flipped_triangles == 0 and unrelaxed.flipped_triangles == 0
+    relaxation = pair.report["relaxation"]["a_to_b"]
+    assert unrelaxed.report["relaxation"]["a_to_b"]["sweeps"] == 0
+    before = relaxation_energy(va, fa, unrelaxed.a_vertices_on_b)
+    after = relaxation_energy(va, fa, pair.a_vertices_on_b)
+    assert before == pytest.approx(relaxation["energy_before"], rel=1e-6)
+    assert after == pytest.approx(relaxation["energy_after"], rel=1e-6)
+    assert after < before
+    # The images left the overlay's by the shifts reported.
+    shift = np.linalg.norm(pair.a_vertices_on_b - unrelaxed.a_vertices_on_b, axis=1)
+    diagonal = np.linalg.norm(vb.max(axis=0) - vb.min(axis=0))
+    assert shift.max() == pytest.approx(relaxation["max_shift"] * diagonal, rel=1e-6)
+    assert shift.mean() == pytest.approx(relaxation["mean_shift"] * diagonal, rel=1e-6)
 
 
 def test_overlay_is_empty_unless_asked_for():

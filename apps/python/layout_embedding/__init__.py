@@ -304,17 +304,19 @@ class Map:
 
 def crossparam(layout, a, b, landmarks_a=None, landmarks_b=None, layout_b=None, algo: str = "bnb",
                time_limit: Optional[float] = DEFAULT_TIME_LIMIT_S, threads: int = 0, smooth: bool = True,
-               progress=None, overlay: bool = True) -> Map:
+               progress=None, overlay: bool = True, relax: bool = True) -> Map:
     """Maps models `a` and `b` onto each other through one layout embedded
     into both, as the `crossparam` command does. layout_b: the same layout
     with vertex positions on B (for snapping landmarks on B). overlay: build
-    the exact map (Map.overlay), as crossparam does."""
+    the exact map (Map.overlay), as crossparam does. relax: relax the vertex
+    maps for lower distortion (report's relaxation; False: they stay on the
+    overlay, as crossparam --no-relax)."""
     sa = _settings(landmarks_a, algo, time_limit, 0.01, threads, progress, "auto", False)
     sb = _settings(landmarks_b, algo, time_limit, 0.01, threads, progress, "auto", False)
     la = _mesh(layout, "<layout array>")
     lb = la if layout_b is None else _mesh(layout_b, "<layout_b array>")
     core, report = _core.crossparam(la, lb, _mesh(a, "<A array>"), _mesh(b, "<B array>"), sa, sb, bool(smooth),
-                                    bool(overlay))
+                                    bool(overlay), bool(relax))
     return Map(core, report)
 
 

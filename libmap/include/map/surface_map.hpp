@@ -80,13 +80,39 @@ struct Overlay {
   std::vector<std::vector<int>> faces;      ///< convex polygons, counter-clockwise on both surfaces
 };
 
+struct VertexMapRelaxSettings {
+  int max_sweeps = 100;
+  /// The sweeps end when one lowers the energy by less than this fraction.
+  double relative_tolerance = 1e-3;
+  /// Weight of the area term beside the conformal one.
+  double area_weight = 0.1;
+  /// No move may raise a conformal ratio round its vertex above the largest
+  /// there before and above min(this, the map's largest before): the energy
+  /// is a sum, and would otherwise trade its worst triangles for the rest.
+  double worst_floor = 3;
+};
+
+struct VertexMapRelaxation {
+  int sweeps = 0, moves = 0;
+  /// Mean per source area, over the unflipped triangles, of s1/s2 + s2/s1 +
+  /// area_weight (a + 1/a), a = s1 s2 over the map's overall area ratio
+  /// (2 + 2 area_weight = isometric up to scale).
+  double energy_before = 0, energy_after = 0;
+  /// How far the images moved, over the target's bounding-box diagonal.
+  double mean_shift = 0, max_shift = 0;
+};
+
 struct MapSettings {
   /// Most rounds (one Newton step each) of optimizing A's chart for the
   /// composed map, and as many for B's after it; 0: only the Tutte charts' map.
-  int max_rounds = 200;
+  /// With the vertex maps relaxed afterwards, more rounds than 40 changed
+  /// cat/horse's figures by noise and cost 8 s (docs/BENCHMARKS.md).
+  int max_rounds = 40;
   /// Each of the two phases of each chart (the other's metric held still,
   /// then moving) ends when a round lowers the energy by less than this fraction.
   double relative_tolerance = 1e-4;
+  /// The vertex maps' relaxation at the end (relax_vertex_map); max_sweeps 0: none.
+  VertexMapRelaxSettings relaxation;
   /// Whether to build the overlay (CrossParameterization::overlay).
   bool overlay = false;
   /// Called with a line of progress (for stderr).
@@ -112,9 +138,12 @@ struct CrossParameterization {
   /// untangled (untangle_vertex_map, no triangle above the direction's
   /// largest conformal ratio or 10; landmarks stay): flipped triangles
   /// before that (0 if there were none), and the moves made. The overlay and
-  /// the energies are the charts', so the vertex maps are the overlay's
-  /// restriction to the vertices except where moved.
+  /// the energies are the charts'.
   int flipped_before_untangling = 0, untangling_moves = 0;
+  /// Then the vertex maps are relaxed for lower distortion (relax_vertex_map):
+  /// they leave the overlay's restriction to the vertices by the shifts
+  /// reported here.
+  VertexMapRelaxation relaxation_a_to_b, relaxation_b_to_a;
   Overlay overlay;  ///< empty unless MapSettings::overlay
   /// Why the overlay is empty although asked for (its clipping found a
   /// piece of A not covered by B's triangles); empty otherwise.
@@ -153,6 +182,18 @@ Distortion measure_distortion(const embed::RefinableMesh& source, const VertexMa
 /// made (a vertex may move in several rounds).
 int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, const embed::RefinableMesh& target,
                         const SurfaceLocator& on_target, const std::vector<int>& fixed_vertices, double worst_allowed);
+
+/// Lowers the distortion of a vertex map on the surfaces (the energy of
+/// VertexMapRelaxation). Sweeps over the vertices (those in `fixed_vertices`,
+/// next to an unmapped vertex or of a flipped triangle stay): each goes to
+/// the minimum of its triangles' energy with its neighbours held (Newton's
+/// method in the tangent plane at its image, then put onto `target`) if the
+/// energy measured on the surface falls, no triangle round it flips, and its
+/// conformal ratios stay within the bound of `worst_floor`.
+VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexMap& map,
+                                     const embed::RefinableMesh& target, const SurfaceLocator& on_target,
+                                     const std::vector<int>& fixed_vertices,
+                                     const VertexMapRelaxSettings& settings = {});
 
 /// The map file (docs/FILE_FORMATS.md): both directions, reloadable.
 void write_map(const std::string& path, const CrossParameterization& map, int a_faces, int b_faces);
