@@ -304,6 +304,7 @@ TEST_CASE("relax_vertex_map: a jittered identity relaxes back towards the identi
   const double jitter = distance_to_identity(jittered);
   const double worst_before = map::measure_distortion(sphere, jittered, sphere).max_conformal_ratio;
   const std::vector<int> fixed = {0, 5, 17, 40, 71};
+  const double isometric = 2 + 2 * map::VertexMapRelaxSettings{}.area_weight;  // every triangle's least energy
 
   SECTION("the energy falls and the images come back, the fixed ones staying") {
     const map::VertexMap start = jittered;
@@ -312,12 +313,12 @@ TEST_CASE("relax_vertex_map: a jittered identity relaxes back towards the identi
                    << jitter << " -> " << distance_to_identity(jittered));
     REQUIRE(r.moves > 0);
     REQUIRE(r.energy_after < r.energy_before);
-    // 2.2 = 2 + 2 * area_weight: isometric everywhere. Most of the excess
-    // goes; what stays is a smooth slide of the images (measured 0.0018 of
-    // 0.13 excess left, half the distance), which costs the energy little
-    // and the sweeps a long time.
-    REQUIRE(r.energy_after >= 2.2 - 1e-9);
-    REQUIRE(r.energy_after - 2.2 < 0.1 * (r.energy_before - 2.2));
+    // Most of the excess over the isometric energy goes; what stays is a
+    // smooth slide of the images (measured at area weight 0.1: 0.0018 of
+    // 0.13 left, half the distance), which costs the energy little and the
+    // sweeps a long time.
+    REQUIRE(r.energy_after >= isometric - 1e-9);
+    REQUIRE(r.energy_after - isometric < 0.1 * (r.energy_before - isometric));
     REQUIRE(distance_to_identity(jittered) < jitter);
     REQUIRE(reversed(jittered) == 0);
     REQUIRE(map::measure_distortion(sphere, jittered, sphere).max_conformal_ratio <= worst_before);
@@ -330,7 +331,7 @@ TEST_CASE("relax_vertex_map: a jittered identity relaxes back towards the identi
   SECTION("the identity itself is left as it is") {
     const map::VertexMapRelaxation r = map::relax_vertex_map(sphere, identity, sphere, locator, fixed);
     REQUIRE(r.moves == 0);
-    REQUIRE(r.energy_before == Approx(2.2).epsilon(1e-9));
+    REQUIRE(r.energy_before == Approx(isometric).epsilon(1e-9));
     REQUIRE(distance_to_identity(identity) < 1e-12);
   }
 }

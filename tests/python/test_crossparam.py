@@ -122,23 +122,26 @@ def test_overlay_covers_both_surfaces_and_agrees_with_the_unrelaxed_vertex_map(u
         assert np.linalg.norm(on_b[i] - images[v]) < 1e-9, v
 
 
-def relaxation_energy(source_vertices, faces, images, area_weight=0.1):
+def triangle_frames(points):
+    """Per triangle, its edge vectors in its own orthonormal frame, and its area."""
+    e1, e2 = points[:, 1] - points[:, 0], points[:, 2] - points[:, 0]
+    x = e1 / np.linalg.norm(e1, axis=1)[:, None]
+    n = np.cross(e1, e2)
+    y = np.cross(n, e1)
+    y /= np.linalg.norm(y, axis=1)[:, None]
+    m = np.stack([np.stack([(e1 * x).sum(1), (e2 * x).sum(1)], 1), np.stack([(e1 * y).sum(1), (e2 * y).sum(1)], 1)], 1)
+    return m, 0.5 * np.linalg.norm(n, axis=1)
+
+
+def relaxation_energy(source_vertices, faces, images, area_scale, area_weight=0.3):  # VertexMapRelaxSettings' default
     """The relaxation's energy, computed here from the positions alone: per
     triangle s1/s2 + s2/s1 + w (a + 1/a) of its map onto the image triangle
-    (a = s1 s2 over the overall area ratio), weighted by source area."""
-    def frame(p):
-        e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
-        x = e1 / np.linalg.norm(e1, axis=1)[:, None]
-        n = np.cross(e1, e2)
-        y = np.cross(n, e1)
-        y /= np.linalg.norm(y, axis=1)[:, None]
-        m = np.stack([np.stack([(e1 * x).sum(1), (e2 * x).sum(1)], 1), np.stack([(e1 * y).sum(1), (e2 * y).sum(1)], 1)], 1)
-        return m, 0.5 * np.linalg.norm(n, axis=1)
-    s_frame, s_area = frame(source_vertices[faces])
-    i_frame, i_area = frame(images[faces])
+    (a = s1 s2 / area_scale), weighted by source area."""
+    s_frame, s_area = triangle_frames(source_vertices[faces])
+    i_frame, _ = triangle_frames(images[faces])
     s = np.linalg.svd(i_frame @ np.linalg.inv(s_frame), compute_uv=False)
     r = s[:, 0] / s[:, 1]
-    a = s[:, 0] * s[:, 1] / (i_area.sum() / s_area.sum())
+    a = s[:, 0] * s[:, 1] / area_scale
     return (s_area * (r + 1 / r + area_weight * (a + 1 / a))).sum() / s_area.sum()
 
 
@@ -148,8 +151,10 @@ def test_the_relaxation_lowers_the_distortion_and_moves_as_reported(pair, unrela
     assert pair.flipped_triangles == 0 and unrelaxed.flipped_triangles == 0
     relaxation = pair.report["relaxation"]["a_to_b"]
     assert unrelaxed.report["relaxation"]["a_to_b"]["sweeps"] == 0
-    before = relaxation_energy(va, fa, unrelaxed.a_vertices_on_b)
-    after = relaxation_energy(va, fa, pair.a_vertices_on_b)
+    # The area term's scale is the map's overall area ratio before the relaxation.
+    area_scale = triangle_frames(unrelaxed.a_vertices_on_b[fa])[1].sum() / triangle_frames(va[fa])[1].sum()
+    before = relaxation_energy(va, fa, unrelaxed.a_vertices_on_b, area_scale)
+    after = relaxation_energy(va, fa, pair.a_vertices_on_b, area_scale)
     assert before == pytest.approx(relaxation["energy_before"], rel=1e-6)
     assert after == pytest.approx(relaxation["energy_after"], rel=1e-6)
     assert after < before

@@ -84,8 +84,11 @@ struct VertexMapRelaxSettings {
   int max_sweeps = 100;
   /// The sweeps end when one lowers the energy by less than this fraction.
   double relative_tolerance = 1e-3;
-  /// Weight of the area term beside the conformal one.
-  double area_weight = 0.1;
+  /// Weight of the area term beside the conformal one: at 0.1 the mean area
+  /// ratio came out above the charts' map on three of seven pairs, at 0.3
+  /// only on one, with the symmetric Dirichlet energy lower on all seven
+  /// (docs/BENCHMARKS.md).
+  double area_weight = 0.3;
   /// No move may raise a conformal ratio round its vertex above the largest
   /// there before and above min(this, the map's largest before): the energy
   /// is a sum, and would otherwise trade its worst triangles for the rest.
@@ -96,7 +99,7 @@ struct VertexMapRelaxation {
   int sweeps = 0, moves = 0;
   /// Mean per source area, over the unflipped triangles, of s1/s2 + s2/s1 +
   /// area_weight (a + 1/a), a = s1 s2 over the map's overall area ratio
-  /// (2 + 2 area_weight = isometric up to scale).
+  /// before the relaxation (2 + 2 area_weight = isometric up to scale).
   double energy_before = 0, energy_after = 0;
   /// How far the images moved, over the target's bounding-box diagonal.
   double mean_shift = 0, max_shift = 0;
