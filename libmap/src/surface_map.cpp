@@ -630,7 +630,7 @@ namespace {
 /// The star of one image vertex flattened into the tangent plane at its
 /// image: per triangle round it, J(x) = J0 - x h^T is the Jacobian of the
 /// triangle's map when the vertex's image moves to x in that plane (its
-/// neighbours' images held). The energy is relaxation_energy's, weighted by
+/// neighbours' images held). The energy is VertexMapRelaxation's, weighted by
 /// the source triangles' areas.
 struct FlatStar {
   struct Triangle {
@@ -648,7 +648,8 @@ struct FlatStar {
       const Eigen::Matrix2d j = t.j0 - x * t.h.transpose();
       const double det = j.determinant();
       if (!(det > 0)) return std::numeric_limits<double>::infinity();
-      e += t.weight * (j.squaredNorm() / det + area_weight * (det / scale_squared + scale_squared / det));
+      const double q = j.squaredNorm() / det + area_weight * (det / scale_squared + scale_squared / det);
+      e += t.weight * q * q;
     }
     return e;
   }
@@ -660,7 +661,8 @@ struct FlatStar {
       Eigen::Matrix2d cofactor;
       cofactor << j(1, 1), -j(1, 0), -j(0, 1), j(0, 0);
       // d|J|^2/dx = -2 J h, d det/dx = -cof(J) h.
-      g += t.weight * ((-2 * j * t.h * det + frobenius * cofactor * t.h) / (det * det) -
+      const double q = frobenius / det + area_weight * (det / scale_squared + scale_squared / det);
+      g += t.weight * 2 * q * ((-2 * j * t.h * det + frobenius * cofactor * t.h) / (det * det) -
                        area_weight * (1 / scale_squared - scale_squared / (det * det)) * cofactor * t.h);
     }
     return g;
@@ -711,8 +713,8 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
                                      const std::vector<int>& fixed_vertices, const VertexMapRelaxSettings& settings) {
   const VertexStars stars = vertex_stars(source, map, fixed_vertices);
   // The measured energy, on the surfaces: per triangle its source area times
-  // s1/s2 + s2/s1 + w (a + 1/a), a = s1 s2 over the map's overall area scale
-  // (MIPS alone lets the areas drift far), infinite where
+  // q^2, q = s1/s2 + s2/s1 + w (a + 1/a), a = s1 s2 over the map's overall
+  // area scale (MIPS alone lets the areas drift far), infinite where
   // measure_distortion counts the triangle flipped.
   double source_area = 0, image_area = 0;
   for (int f = 0; f < source.num_faces(); ++f) {
@@ -735,7 +737,8 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
     }
     const Eigen::Vector2d s = singular_values(t.jacobian);
     const double a = s[0] * s[1] / scale_squared;
-    e.energy += t.source_area * (r + 1 / r + settings.area_weight * (a + 1 / a));
+    const double q = r + 1 / r + settings.area_weight * (a + 1 / a);
+    e.energy += t.source_area * q * q;
     e.worst_ratio = std::max(e.worst_ratio, r);
     return t.source_area;
   };
@@ -773,7 +776,17 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
       if (std::isinf(before.energy)) continue;
       const SurfacePoint start = map.image[v];
       const Eigen::Vector3d p = position(target, start);
-      const Eigen::Vector3d normal = target.face_area_normal(start.face).normalized();
+      // The plane of the image star itself (its triangles' area normals
+      // summed): on a curved part of the target the normal of the face
+      // under the image can fold some of them in projection.
+      Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+      for (int f : stars.faces_at[v]) {
+        const auto fv = source.face_vertices(f);
+        const int k = static_cast<int>(std::find(fv.begin(), fv.end(), v) - fv.begin());
+        normal += (position(target, map.image[fv[(k + 1) % 3]]) - p).cross(position(target, map.image[fv[(k + 2) % 3]]) - p);
+      }
+      if (!(normal.norm() > 0)) continue;
+      normal.normalize();
       const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
       FlatStar flat;
       flat.area_weight = settings.area_weight;

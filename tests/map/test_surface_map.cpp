@@ -304,7 +304,8 @@ TEST_CASE("relax_vertex_map: a jittered identity relaxes back towards the identi
   const double jitter = distance_to_identity(jittered);
   const double worst_before = map::measure_distortion(sphere, jittered, sphere).max_conformal_ratio;
   const std::vector<int> fixed = {0, 5, 17, 40, 71};
-  const double isometric = 2 + 2 * map::VertexMapRelaxSettings{}.area_weight;  // every triangle's least energy
+  // Every triangle's least energy.
+  const double isometric = std::pow(2 + 2 * map::VertexMapRelaxSettings{}.area_weight, 2);
 
   SECTION("the energy falls and the images come back, the fixed ones staying") {
     const map::VertexMap start = jittered;
@@ -314,9 +315,8 @@ TEST_CASE("relax_vertex_map: a jittered identity relaxes back towards the identi
     REQUIRE(r.moves > 0);
     REQUIRE(r.energy_after < r.energy_before);
     // Most of the excess over the isometric energy goes; what stays is a
-    // smooth slide of the images (measured at area weight 0.1: 0.0018 of
-    // 0.13 left, half the distance), which costs the energy little and the
-    // sweeps a long time.
+    // smooth slide of the images (about half the distance), which costs the
+    // energy little and the sweeps a long time.
     REQUIRE(r.energy_after >= isometric - 1e-9);
     REQUIRE(r.energy_after - isometric < 0.1 * (r.energy_before - isometric));
     REQUIRE(distance_to_identity(jittered) < jitter);

@@ -135,14 +135,14 @@ def triangle_frames(points):
 
 def relaxation_energy(source_vertices, faces, images, area_scale, area_weight=0.3):  # VertexMapRelaxSettings' default
     """The relaxation's energy, computed here from the positions alone: per
-    triangle s1/s2 + s2/s1 + w (a + 1/a) of its map onto the image triangle
-    (a = s1 s2 / area_scale), weighted by source area."""
+    triangle the square of s1/s2 + s2/s1 + w (a + 1/a) of its map onto the
+    image triangle (a = s1 s2 / area_scale), weighted by source area."""
     s_frame, s_area = triangle_frames(source_vertices[faces])
     i_frame, _ = triangle_frames(images[faces])
     s = np.linalg.svd(i_frame @ np.linalg.inv(s_frame), compute_uv=False)
     r = s[:, 0] / s[:, 1]
     a = s[:, 0] * s[:, 1] / area_scale
-    return (s_area * (r + 1 / r + area_weight * (a + 1 / a))).sum() / s_area.sum()
+    return (s_area * (r + 1 / r + area_weight * (a + 1 / a)) ** 2).sum() / s_area.sum()
 
 
 def test_the_relaxation_lowers_the_distortion_and_moves_as_reported(pair, unrelaxed):

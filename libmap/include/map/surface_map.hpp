@@ -16,8 +16,8 @@
 // map and the one through the two charts' Tutte starts (each patch onto its
 // polygon, sides by arc length), the one with fewer flipped triangles is
 // kept. The vertex maps read off it can still flip a triangle where a chart
-// bends inside it; last, they are untangled on the surfaces
-// (untangle_vertex_map).
+// bends inside it; they are untangled on the surfaces (untangle_vertex_map)
+// and last relaxed there for lower distortion (relax_vertex_map).
 #include "embed/path_network.hpp"
 
 #include <Eigen/Core>
@@ -97,9 +97,12 @@ struct VertexMapRelaxSettings {
 
 struct VertexMapRelaxation {
   int sweeps = 0, moves = 0;
-  /// Mean per source area, over the unflipped triangles, of s1/s2 + s2/s1 +
-  /// area_weight (a + 1/a), a = s1 s2 over the map's overall area ratio
-  /// before the relaxation (2 + 2 area_weight = isometric up to scale).
+  /// Mean per source area, over the unflipped triangles, of q^2 with
+  /// q = s1/s2 + s2/s1 + area_weight (a + 1/a), a = s1 s2 over the map's
+  /// overall area ratio before the relaxation ((2 + 2 area_weight)^2 =
+  /// isometric up to scale). Squared, so that the worst triangles weigh
+  /// more: against q itself, the largest conformal ratios came out lower on
+  /// five of seven pairs, and the means too (docs/BENCHMARKS.md).
   double energy_before = 0, energy_after = 0;
   /// How far the images moved, over the target's bounding-box diagonal.
   double mean_shift = 0, max_shift = 0;
