@@ -644,28 +644,37 @@ struct FlatStar {
   /// Infinity where a triangle folds in the plane.
   double energy(const Eigen::Vector2d& x) const {
     double e = 0;
-    for (const Triangle& t : triangles) {
-      const Eigen::Matrix2d j = t.j0 - x * t.h.transpose();
-      const double det = j.determinant();
-      if (!(det > 0)) return std::numeric_limits<double>::infinity();
-      const double q = j.squaredNorm() / det + area_weight * (det / scale_squared + scale_squared / det);
-      e += t.weight * q * q;
-    }
+    for (const Triangle& t : triangles) e += t.weight * triangle_energy(t, x, nullptr);
     return e;
   }
   Eigen::Vector2d gradient(const Eigen::Vector2d& x) const {
-    Eigen::Vector2d g = Eigen::Vector2d::Zero();
+    Eigen::Vector2d g = Eigen::Vector2d::Zero(), triangle_gradient;
     for (const Triangle& t : triangles) {
-      const Eigen::Matrix2d j = t.j0 - x * t.h.transpose();
-      const double det = j.determinant(), frobenius = j.squaredNorm();
+      triangle_energy(t, x, &triangle_gradient);
+      g += t.weight * triangle_gradient;
+    }
+    return g;
+  }
+
+private:
+  /// q^2 of one triangle, and its gradient if asked for (where q is finite).
+  double triangle_energy(const Triangle& t, const Eigen::Vector2d& x, Eigen::Vector2d* gradient) const {
+    const Eigen::Matrix2d j = t.j0 - x * t.h.transpose();
+    const double det = j.determinant(), frobenius = j.squaredNorm();
+    if (!(det > 0)) {
+      if (gradient) gradient->setConstant(std::numeric_limits<double>::quiet_NaN());
+      return std::numeric_limits<double>::infinity();
+    }
+    const double q = frobenius / det + area_weight * (det / scale_squared + scale_squared / det);
+    if (gradient) {
       Eigen::Matrix2d cofactor;
       cofactor << j(1, 1), -j(1, 0), -j(0, 1), j(0, 0);
       // d|J|^2/dx = -2 J h, d det/dx = -cof(J) h.
-      const double q = frobenius / det + area_weight * (det / scale_squared + scale_squared / det);
-      g += t.weight * 2 * q * ((-2 * j * t.h * det + frobenius * cofactor * t.h) / (det * det) -
-                       area_weight * (1 / scale_squared - scale_squared / (det * det)) * cofactor * t.h);
+      const Eigen::Vector2d dq = (-2 * j * t.h * det + frobenius * cofactor * t.h) / (det * det) -
+                                 area_weight * (1 / scale_squared - scale_squared / (det * det)) * cofactor * t.h;
+      *gradient = 2 * q * dq;
     }
-    return g;
+    return q * q;
   }
 };
 
