@@ -1056,10 +1056,13 @@ CrossParameterization cross_parameterize(const embed::PathNetwork& a, const embe
   }
 
   if (settings.relaxation.max_sweeps > 0) {
+    // The two directions share only read-only meshes and locators.
+    auto b_to_a = std::async(std::launch::async, [&] {
+      return relax_vertex_map(b_mesh, result.b_to_a, a_mesh, a_side.locator, b.landmarks, settings.relaxation);
+    });
     result.relaxation_a_to_b =
         relax_vertex_map(a_mesh, result.a_to_b, b_mesh, b_side.locator, a.landmarks, settings.relaxation);
-    result.relaxation_b_to_a =
-        relax_vertex_map(b_mesh, result.b_to_a, a_mesh, a_side.locator, b.landmarks, settings.relaxation);
+    result.relaxation_b_to_a = b_to_a.get();
     result.distortion_a_to_b = measure_distortion(a_mesh, result.a_to_b, b_mesh);
     result.distortion_b_to_a = measure_distortion(b_mesh, result.b_to_a, a_mesh);
     auto summary = [](const VertexMapRelaxation& r) {
