@@ -42,7 +42,8 @@ vertex of a flipped triangle moves on the other surface to a nearby point
 where fewer of its triangles flip (report.json: untangling). Last, they are
 relaxed on the surfaces for lower distortion, no triangle flipping
 (report.json: relaxation); they then leave the overlay, the exact map of the
-charts, by the shifts reported there (--no-relax: they stay on it). Progress
+charts, by the shifts reported there (--no-relax: they stay on it but for
+the untangling's moves). Progress
 goes to stderr. Landmarks map exactly onto landmarks. Layout vertex i sits on line i of
 --landmarks-a / --landmarks-b, or on the nearest vertex of the layout's own
 vertex positions (--layout for A, --layout-b for B: a layout with the same
@@ -118,7 +119,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 256));
   app.add_flag("--no-smooth", no_smooth, "map through the shortest paths (default: smooth them first)");
   app.add_flag("--no-relax", no_relax,
-               "keep the vertex maps on the overlay (default: relax them for lower distortion)");
+               "keep the vertex maps where the untangling left them, on the overlay (default: relax them "
+               "for lower distortion)");
   double distortion_max = 10;
   app.add_option("--distortion-max", distortion_max,
                  "distortion.png: conformal ratio at the top of the colour scale (and above)")

@@ -245,6 +245,11 @@ void print_quadmesh_summary(const quad::QuadQuality& quality, const std::vector<
 
 namespace {
 
+Json relaxation_json(const map::VertexMapRelaxation& r) {
+  return {{"sweeps", r.sweeps},           {"moves", r.moves},           {"energy_before", r.energy_before},
+          {"energy_after", r.energy_after}, {"mean_shift", r.mean_shift}, {"max_shift", r.max_shift}};
+}
+
 Json distortion_json(const map::Distortion& d) {
   return {{"flipped_triangles", d.flipped_count},
           {"max_area_ratio", d.max_area_ratio},
@@ -271,11 +276,6 @@ Json mapped_model_json(const MappedModel& model, const std::string& algorithm) {
 }
 
 }  // namespace
-
-Json relaxation_json(const map::VertexMapRelaxation& r) {
-  return {{"sweeps", r.sweeps},           {"moves", r.moves},           {"energy_before", r.energy_before},
-          {"energy_after", r.energy_after}, {"mean_shift", r.mean_shift}, {"max_shift", r.max_shift}};
-}
 
 Json crossparam_report(const map::CrossParameterization& m, const MappedModel& a, const MappedModel& b,
                        const std::string& algorithm, bool preview, bool rendered) {

@@ -772,7 +772,7 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
     return total;
   };
   const Energy start_energy = total_energy();
-  const double worst_allowed = std::min(settings.worst_floor, start_energy.worst_ratio);
+  const double worst_allowed = std::min(settings.conformal_allowance, start_energy.worst_ratio);
   VertexMapRelaxation result;
   result.energy_before = result.energy_after = start_energy.energy;
   const std::vector<SurfacePoint> start_images = map.image;
@@ -785,15 +785,24 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
       if (std::isinf(before.energy)) continue;
       const SurfacePoint start = map.image[v];
       const Eigen::Vector3d p = position(target, start);
+      // Each triangle round v as (v, a, b) in its own order, with the images
+      // of a and b relative to v's.
+      struct Corner {
+        int a, b;
+        Eigen::Vector3d qa, qb;
+      };
+      std::vector<Corner> corners;
+      for (int f : stars.faces_at[v]) {
+        const auto fv = source.face_vertices(f);
+        const int k = static_cast<int>(std::find(fv.begin(), fv.end(), v) - fv.begin());
+        const int a = fv[(k + 1) % 3], b = fv[(k + 2) % 3];
+        corners.push_back({a, b, position(target, map.image[a]) - p, position(target, map.image[b]) - p});
+      }
       // The plane of the image star itself (its triangles' area normals
       // summed): on a curved part of the target the normal of the face
       // under the image can fold some of them in projection.
       Eigen::Vector3d normal = Eigen::Vector3d::Zero();
-      for (int f : stars.faces_at[v]) {
-        const auto fv = source.face_vertices(f);
-        const int k = static_cast<int>(std::find(fv.begin(), fv.end(), v) - fv.begin());
-        normal += (position(target, map.image[fv[(k + 1) % 3]]) - p).cross(position(target, map.image[fv[(k + 2) % 3]]) - p);
-      }
+      for (const Corner& c : corners) normal += c.qa.cross(c.qb);
       if (!(normal.norm() > 0)) continue;
       normal.normalize();
       const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
@@ -801,22 +810,19 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
       flat.area_weight = settings.area_weight;
       flat.scale_squared = scale_squared;
       double spacing = 0;
-      for (int f : stars.faces_at[v]) {
-        const auto fv = source.face_vertices(f);
-        const int k = static_cast<int>(std::find(fv.begin(), fv.end(), v) - fv.begin());
-        const int a = fv[(k + 1) % 3], b = fv[(k + 2) % 3];
-        const Eigen::Vector3d qa = position(target, map.image[a]) - p, qb = position(target, map.image[b]) - p;
-        const Eigen::Vector3d ea = source.position(a) - source.position(v), eb = source.position(b) - source.position(v);
+      for (const Corner& c : corners) {
+        const Eigen::Vector3d ea = source.position(c.a) - source.position(v), eb = source.position(c.b) - source.position(v);
         const Eigen::Matrix2d s_inverse = edge_frame(ea, eb).inverse();
         Eigen::Matrix2d image_edges;
-        image_edges << qa.dot(t1), qb.dot(t1), qa.dot(t2), qb.dot(t2);
+        image_edges << c.qa.dot(t1), c.qb.dot(t1), c.qa.dot(t2), c.qb.dot(t2);
         flat.triangles.push_back(
             {image_edges * s_inverse, s_inverse.transpose() * Eigen::Vector2d::Ones(), 0.5 * ea.cross(eb).norm()});
-        spacing += qa.norm() + qb.norm();
+        spacing += c.qa.norm() + c.qb.norm();
       }
-      spacing /= 2.0 * stars.faces_at[v].size();
-      // The tangent plane may fold what the surface does not (or the
-      // reverse); the measured energy on the surface decides.
+      spacing /= 2.0 * corners.size();
+      // A star that folds even in its own plane is left as it is; otherwise
+      // the energy measured on the surface decides, since the plane may fold
+      // what the surface does not (or the reverse).
       if (!(spacing > 0) || std::isinf(flat.energy(Eigen::Vector2d::Zero()))) continue;
       const Eigen::Vector2d x = minimize_flat_star(flat, spacing);
       if (!(x.norm() > 1e-6 * spacing)) continue;
@@ -849,7 +855,7 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
   }
   const double diagonal = (hi - lo).norm();
   int mapped = 0;
-  for (int v = 0; v < n; ++v) {
+  for (int v = 0; v < n && diagonal > 0; ++v) {
     if (map.image[v].face < 0) continue;
     const double shift = (position(target, map.image[v]) - position(target, start_images[v])).norm() / diagonal;
     result.mean_shift += shift;
@@ -1056,7 +1062,8 @@ CrossParameterization cross_parameterize(const embed::PathNetwork& a, const embe
   }
 
   if (settings.relaxation.max_sweeps > 0) {
-    // The two directions share only read-only meshes and locators.
+    // The two directions only read the meshes, and each queries the other
+    // model's locator.
     auto b_to_a = std::async(std::launch::async, [&] {
       return relax_vertex_map(b_mesh, result.b_to_a, a_mesh, a_side.locator, b.landmarks, settings.relaxation);
     });

@@ -310,7 +310,7 @@ def crossparam(layout, a, b, landmarks_a=None, landmarks_b=None, layout_b=None, 
     with vertex positions on B (for snapping landmarks on B). overlay: build
     the exact map (Map.overlay), as crossparam does. relax: relax the vertex
     maps for lower distortion (report's relaxation; False: they stay on the
-    overlay, as crossparam --no-relax)."""
+    overlay but for the untangling's moves, as crossparam --no-relax)."""
     sa = _settings(landmarks_a, algo, time_limit, 0.01, threads, progress, "auto", False)
     sb = _settings(landmarks_b, algo, time_limit, 0.01, threads, progress, "auto", False)
     la = _mesh(layout, "<layout array>")

@@ -92,7 +92,7 @@ struct VertexMapRelaxSettings {
   /// No move may raise a conformal ratio round its vertex above the largest
   /// there before and above min(this, the map's largest before): the energy
   /// is a sum, and would otherwise trade its worst triangles for the rest.
-  double worst_floor = 3;
+  double conformal_allowance = 3;
 };
 
 struct VertexMapRelaxation {
@@ -112,7 +112,8 @@ struct MapSettings {
   /// Most rounds (one Newton step each) of optimizing A's chart for the
   /// composed map, and as many for B's after it; 0: only the Tutte charts' map.
   /// With the vertex maps relaxed afterwards, more rounds than 40 changed
-  /// cat/horse's figures by noise and cost 8 s (docs/BENCHMARKS.md).
+  /// cat/horse's figures by noise and cost 8 s (docs/BENCHMARKS.md). The cap
+  /// holds with the relaxation off too.
   int max_rounds = 40;
   /// Each of the two phases of each chart (the other's metric held still,
   /// then moving) ends when a round lowers the energy by less than this fraction.
@@ -146,9 +147,8 @@ struct CrossParameterization {
   /// before that (0 if there were none), and the moves made. The overlay and
   /// the energies are the charts'.
   int flipped_before_untangling = 0, untangling_moves = 0;
-  /// Then the vertex maps are relaxed for lower distortion (relax_vertex_map):
-  /// they leave the overlay's restriction to the vertices by the shifts
-  /// reported here.
+  /// Then the vertex maps are relaxed for lower distortion (relax_vertex_map),
+  /// moving from where the untangling left them by the shifts reported here.
   VertexMapRelaxation relaxation_a_to_b, relaxation_b_to_a;
   Overlay overlay;  ///< empty unless MapSettings::overlay
   /// Why the overlay is empty although asked for (its clipping found a
@@ -195,7 +195,7 @@ int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, cons
 /// the minimum of its triangles' energy with its neighbours held (Newton's
 /// method in the tangent plane at its image, then put onto `target`) if the
 /// energy measured on the surface falls, no triangle round it flips, and its
-/// conformal ratios stay within the bound of `worst_floor`.
+/// conformal ratios stay within the bound of `conformal_allowance`.
 VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexMap& map,
                                      const embed::RefinableMesh& target, const SurfaceLocator& on_target,
                                      const std::vector<int>& fixed_vertices,
