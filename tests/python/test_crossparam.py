@@ -145,22 +145,26 @@ def relaxation_energy(source_vertices, faces, images, area_scale, area_weight=0.
     return (s_area * (r + 1 / r + area_weight * (a + 1 / a)) ** 2).sum() / s_area.sum()
 
 
-def test_the_relaxation_lowers_the_distortion_and_moves_as_reported(pair, unrelaxed):
-    va, fa = le.read_mesh(A / "target.obj")
-    vb, _ = le.read_mesh(B / "target.obj")
+@pytest.mark.parametrize("side", ["a_to_b", "b_to_a"])
+def test_the_relaxation_lowers_the_distortion_and_moves_as_reported(pair, unrelaxed, side):
+    source, target = (A, B) if side == "a_to_b" else (B, A)
+    vs, fs = le.read_mesh(source / "target.obj")
+    vt, _ = le.read_mesh(target / "target.obj")
+    relaxed_images = pair.a_vertices_on_b if side == "a_to_b" else pair.b_vertices_on_a
+    start_images = unrelaxed.a_vertices_on_b if side == "a_to_b" else unrelaxed.b_vertices_on_a
     assert pair.flipped_triangles == 0 and unrelaxed.flipped_triangles == 0
-    relaxation = pair.report["relaxation"]["a_to_b"]
-    assert unrelaxed.report["relaxation"]["a_to_b"]["sweeps"] == 0
+    relaxation = pair.report["relaxation"][side]
+    assert unrelaxed.report["relaxation"][side]["sweeps"] == 0
     # The area term's scale is the map's overall area ratio before the relaxation.
-    area_scale = triangle_frames(unrelaxed.a_vertices_on_b[fa])[1].sum() / triangle_frames(va[fa])[1].sum()
-    before = relaxation_energy(va, fa, unrelaxed.a_vertices_on_b, area_scale)
-    after = relaxation_energy(va, fa, pair.a_vertices_on_b, area_scale)
+    area_scale = triangle_frames(start_images[fs])[1].sum() / triangle_frames(vs[fs])[1].sum()
+    before = relaxation_energy(vs, fs, start_images, area_scale)
+    after = relaxation_energy(vs, fs, relaxed_images, area_scale)
     assert before == pytest.approx(relaxation["energy_before"], rel=1e-6)
     assert after == pytest.approx(relaxation["energy_after"], rel=1e-6)
     assert after < before
     # The images left the overlay's by the shifts reported.
-    shift = np.linalg.norm(pair.a_vertices_on_b - unrelaxed.a_vertices_on_b, axis=1)
-    diagonal = np.linalg.norm(vb.max(axis=0) - vb.min(axis=0))
+    shift = np.linalg.norm(relaxed_images - start_images, axis=1)
+    diagonal = np.linalg.norm(vt.max(axis=0) - vt.min(axis=0))
     assert shift.max() == pytest.approx(relaxation["max_shift"] * diagonal, rel=1e-6)
     assert shift.mean() == pytest.approx(relaxation["mean_shift"] * diagonal, rel=1e-6)
 
