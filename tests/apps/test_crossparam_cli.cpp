@@ -58,15 +58,19 @@ Pair make_pair(const TempDir& dir) {
   return p;
 }
 
+/// crossparam on the pair (Praun's order: fast and complete here), with `options`.
+std::string pair_command(const Pair& p, const std::string& options, const std::string& out) {
+  return "--layout " + p.layout + " " + p.a + " " + p.b + " --landmarks-a " + p.landmarks + " --landmarks-b " +
+         p.landmarks + " --algo praun " + options + " --out " + out;
+}
+
 }  // namespace
 
 TEST_CASE("crossparam: a sphere and its stretch, every output and the map file", "[apps]") {
   TempDir dir;
   const Pair p = make_pair(dir);
   const std::string out = dir.file("out");
-  const auto r = run("--layout " + p.layout + " " + p.a + " " + p.b + " --landmarks-a " + p.landmarks +
-                         " --landmarks-b " + p.landmarks + " --algo praun --preview --out " + out,
-                     dir);
+  const auto r = run(pair_command(p, "--preview", out), dir);
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   for (const char* name : {"map.txt", "a_as_b.obj", "b_as_a.obj", "overlay.obj", "overlay_on_b.obj", "a_distortion.vtp",
@@ -126,9 +130,7 @@ TEST_CASE("crossparam --no-relax: the vertex maps are the overlay's", "[apps]") 
   TempDir dir;
   const Pair p = make_pair(dir);
   const std::string out = dir.file("out");
-  const auto r = run("--layout " + p.layout + " " + p.a + " " + p.b + " --landmarks-a " + p.landmarks +
-                         " --landmarks-b " + p.landmarks + " --algo praun --no-relax --out " + out,
-                     dir);
+  const auto r = run(pair_command(p, "--no-relax", out), dir);
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const auto report = read_report(out);

@@ -62,6 +62,26 @@ Eigen::Vector3d round_trip(const map::CrossParameterization& m, const RefinableM
   return x;
 }
 
+/// The identity map of a mesh onto itself.
+map::VertexMap identity_map(const RefinableMesh& mesh, const map::SurfaceLocator& locator) {
+  map::VertexMap identity;
+  for (int v = 0; v < mesh.num_vertices(); ++v) identity.image.push_back(locator.locate(mesh.position(v)));
+  return identity;
+}
+
+/// Triangles whose images turn against a sphere centred at the origin: its
+/// own normal, not the library's judgement.
+int reversed_on_sphere(const RefinableMesh& sphere, const map::VertexMap& m) {
+  int count = 0;
+  for (int f = 0; f < sphere.num_faces(); ++f) {
+    const auto v = sphere.face_vertices(f);
+    const Eigen::Vector3d p0 = map::position(sphere, m.image[v[0]]), p1 = map::position(sphere, m.image[v[1]]),
+                          p2 = map::position(sphere, m.image[v[2]]);
+    count += !((p1 - p0).cross(p2 - p0).dot(p0 + p1 + p2) > 0);
+  }
+  return count;
+}
+
 /// The overlay checked against both surfaces: areas, points on the
 /// surfaces, and orientation of every face on both.
 void check_overlay(const map::Overlay& overlay, const RefinableMesh& a, const RefinableMesh& b) {
@@ -223,20 +243,8 @@ TEST_CASE("cross_parameterize: a sphere onto a bumpy sphere, optimized and overl
 TEST_CASE("untangle_vertex_map: an image pushed past its neighbour is brought back", "[map]") {
   const RefinableMesh sphere(shapes::icosphere(8));
   const map::SurfaceLocator locator(sphere);
-  map::VertexMap identity;
-  for (int v = 0; v < sphere.num_vertices(); ++v) identity.image.push_back(locator.locate(sphere.position(v)));
-  // Against the sphere's own normal (its centre is the origin), not the
-  // library's judgement.
-  auto reversed = [&](const map::VertexMap& m) {
-    int count = 0;
-    for (int f = 0; f < sphere.num_faces(); ++f) {
-      const auto v = sphere.face_vertices(f);
-      const Eigen::Vector3d p0 = map::position(sphere, m.image[v[0]]), p1 = map::position(sphere, m.image[v[1]]),
-                            p2 = map::position(sphere, m.image[v[2]]);
-      count += !((p1 - p0).cross(p2 - p0).dot(p0 + p1 + p2) > 0);
-    }
-    return count;
-  };
+  map::VertexMap identity = identity_map(sphere, locator);
+  auto reversed = [&](const map::VertexMap& m) { return reversed_on_sphere(sphere, m); };
   REQUIRE(reversed(identity) == 0);
   // Vertex 0's image half an edge beyond its neighbour w.
   const int w = sphere.to_vertex(sphere.out_halfedge(0));
@@ -271,8 +279,7 @@ TEST_CASE("untangle_vertex_map: an image pushed past its neighbour is brought ba
 TEST_CASE("relax_vertex_map: a jittered identity relaxes back towards the identity", "[map]") {
   const RefinableMesh sphere(shapes::icosphere(8));
   const map::SurfaceLocator locator(sphere);
-  map::VertexMap identity;
-  for (int v = 0; v < sphere.num_vertices(); ++v) identity.image.push_back(locator.locate(sphere.position(v)));
+  map::VertexMap identity = identity_map(sphere, locator);
   // Every image moved in its tangent plane by a fifth of an edge in a
   // direction of its own (deterministic), which flips nothing: the identity
   // is the exact minimum of the energy (every triangle maps isometrically),
@@ -290,16 +297,7 @@ TEST_CASE("relax_vertex_map: a jittered identity relaxes back towards the identi
     for (int v = 0; v < sphere.num_vertices(); ++v) sum += (map::position(sphere, m.image[v]) - sphere.position(v)).norm();
     return sum / sphere.num_vertices();
   };
-  auto reversed = [&](const map::VertexMap& m) {  // against the sphere's own normal
-    int count = 0;
-    for (int f = 0; f < sphere.num_faces(); ++f) {
-      const auto v = sphere.face_vertices(f);
-      const Eigen::Vector3d p0 = map::position(sphere, m.image[v[0]]), p1 = map::position(sphere, m.image[v[1]]),
-                            p2 = map::position(sphere, m.image[v[2]]);
-      count += !((p1 - p0).cross(p2 - p0).dot(p0 + p1 + p2) > 0);
-    }
-    return count;
-  };
+  auto reversed = [&](const map::VertexMap& m) { return reversed_on_sphere(sphere, m); };
   REQUIRE(reversed(jittered) == 0);
   const double jitter = distance_to_identity(jittered);
   const double worst_before = map::measure_distortion(sphere, jittered, sphere).max_conformal_ratio;
