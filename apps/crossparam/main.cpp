@@ -43,11 +43,11 @@ where fewer of its triangles flip (report.json: untangling). Last, they are
 relaxed on the surfaces for lower distortion, no triangle flipping
 (report.json: relaxation); they then leave the overlay, the exact map of the
 charts, by the shifts reported there (--no-relax: they stay on it but for
-the untangling's moves). Progress
-goes to stderr. Landmarks map exactly onto landmarks. Layout vertex i sits on line i of
---landmarks-a / --landmarks-b, or on the nearest vertex of the layout's own
-vertex positions (--layout for A, --layout-b for B: a layout with the same
-faces but positions on B).
+the untangling's moves). Progress goes to stderr. Landmarks map exactly
+onto landmarks. Layout vertex i sits on line i of --landmarks-a /
+--landmarks-b, or on the nearest vertex of the layout's own vertex
+positions (--layout for A, --layout-b for B: a layout with the same faces
+but positions on B).
 
 Outputs in --out DIR (atomically):
   map.txt             both directions, per vertex: face and barycentric coordinates (reloadable)

@@ -627,8 +627,8 @@ int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, cons
 
 namespace {
 
-/// The star of one image vertex flattened into the tangent plane at its
-/// image: per triangle round it, J(x) = J0 - x h^T is the Jacobian of the
+/// The star of one image vertex flattened into the plane of its image
+/// triangles (their area normals summed): per triangle round it, J(x) = J0 - x h^T is the Jacobian of the
 /// triangle's map when the vertex's image moves to x in that plane (its
 /// neighbours' images held). The energy is VertexMapRelaxation's, weighted by
 /// the source triangles' areas.

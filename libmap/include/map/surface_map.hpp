@@ -89,9 +89,10 @@ struct VertexMapRelaxSettings {
   /// only on one, with the symmetric Dirichlet energy lower on all seven
   /// (docs/BENCHMARKS.md).
   double area_weight = 0.3;
-  /// No move may raise a conformal ratio round its vertex above the largest
-  /// there before and above min(this, the map's largest before): the energy
-  /// is a sum, and would otherwise trade its worst triangles for the rest.
+  /// No move may leave the largest conformal ratio round its vertex above
+  /// both what it was and min(this, the map's largest before), so the map's
+  /// largest never rises: the energy is a sum, and would otherwise trade its
+  /// worst triangles for the rest.
   double conformal_allowance = 3;
 };
 
@@ -193,7 +194,7 @@ int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, cons
 /// VertexMapRelaxation). Sweeps over the vertices (those in `fixed_vertices`,
 /// next to an unmapped vertex or of a flipped triangle stay): each goes to
 /// the minimum of its triangles' energy with its neighbours held (Newton's
-/// method in the tangent plane at its image, then put onto `target`) if the
+/// method in the plane of its image triangles, then put onto `target`) if the
 /// energy measured on the surface falls, no triangle round it flips, and its
 /// conformal ratios stay within the bound of `conformal_allowance`.
 VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexMap& map,
