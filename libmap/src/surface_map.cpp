@@ -739,13 +739,13 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
   // Adds triangle f to e; returns its source area.
   auto measure = [&](int f, Energy& e) {
     const TriangleImage t = triangle_image(source, map, target, f);
-    const double r = conformal_ratio(t);
-    if (std::isinf(r)) {
+    // As conformal_ratio judges it, from one pair of singular values.
+    const Eigen::Vector2d s = singular_values(t.jacobian);
+    if (t.state != TriangleImage::State::Mapped || !(s[1] > 0)) {
       e.energy = std::numeric_limits<double>::infinity();
       return t.source_area;
     }
-    const Eigen::Vector2d s = singular_values(t.jacobian);
-    const double a = s[0] * s[1] / scale_squared;
+    const double r = s[0] / s[1], a = s[0] * s[1] / scale_squared;
     const double q = r + 1 / r + settings.area_weight * (a + 1 / a);
     e.energy += t.source_area * q * q;
     e.worst_ratio = std::max(e.worst_ratio, r);
