@@ -246,8 +246,13 @@ void print_quadmesh_summary(const quad::QuadQuality& quality, const std::vector<
 namespace {
 
 Json relaxation_json(const map::VertexMapRelaxation& r) {
-  return {{"sweeps", r.sweeps},           {"moves", r.moves},           {"energy_before", r.energy_before},
-          {"energy_after", r.energy_after}, {"mean_shift", r.mean_shift}, {"max_shift", r.max_shift}};
+  return {{"sweeps", r.sweeps},
+          {"newton_steps", r.newton_steps},
+          {"moves", r.moves},
+          {"energy_before", r.energy_before},
+          {"energy_after", r.energy_after},
+          {"mean_shift", r.mean_shift},
+          {"max_shift", r.max_shift}};
 }
 
 Json distortion_json(const map::Distortion& d) {

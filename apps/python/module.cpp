@@ -522,6 +522,7 @@ nb::tuple crossparam_call(const Mesh& layout, const Mesh& layout_b, const Mesh& 
   for (const auto& [name, r] : {std::pair{"a_to_b", &m->relaxation_a_to_b}, std::pair{"b_to_a", &m->relaxation_b_to_a}}) {
     nb::dict d;
     d["sweeps"] = r->sweeps;
+    d["newton_steps"] = r->newton_steps;
     d["moves"] = r->moves;
     d["energy_before"] = r->energy_before;
     d["energy_after"] = r->energy_after;

@@ -10,9 +10,13 @@
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Simple_cartesian.h>
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <future>
@@ -715,16 +719,278 @@ Eigen::Vector2d minimize_flat_star(const FlatStar& star, double spacing) {
   return x;
 }
 
+/// q^2 of one source triangle (the inverse of its edge frame given) whose
+/// image has the corners y in space, and, if asked, its gradient by corner
+/// (columns). Infinity where the image has no area. The Jacobian is taken
+/// between the triangles' own planes, so no projection can fold it.
+double chord_energy(const Eigen::Matrix2d& source_inverse, const std::array<Eigen::Vector3d, 3>& y,
+                    double area_weight, double scale_squared, Eigen::Matrix3d* gradient) {
+  Eigen::Matrix<double, 3, 2> edges;
+  edges << y[1] - y[0], y[2] - y[0];
+  const Eigen::Matrix<double, 3, 2> j = edges * source_inverse;
+  const Eigen::Matrix2d g = j.transpose() * j;
+  const double det = g.determinant();
+  if (!(det > 0)) return std::numeric_limits<double>::infinity();
+  // r = s1 s2, |J|^2 = s1^2 + s2^2: q = |J|^2 / r + w (r / A + A / r).
+  const double r = std::sqrt(det), frobenius = g.trace();
+  const double q = frobenius / r + area_weight * (r / scale_squared + scale_squared / r);
+  if (gradient) {
+    Eigen::Matrix2d adjugate;
+    adjugate << g(1, 1), -g(0, 1), -g(1, 0), g(0, 0);
+    const Eigen::Matrix<double, 3, 2> dr = j * adjugate / r;  // d(r^2) = 2 tr(adj(G) J^T dJ)
+    const Eigen::Matrix<double, 3, 2> dq =
+        2 * j / r + (-frobenius / (r * r) + area_weight * (1 / scale_squared - scale_squared / (r * r))) * dr;
+    const Eigen::Matrix<double, 3, 2> by_edge = 2 * q * dq * source_inverse.transpose();
+    gradient->col(1) = by_edge.col(0);
+    gradient->col(2) = by_edge.col(1);
+    gradient->col(0) = -(by_edge.col(0) + by_edge.col(1));
+  }
+  return q * q;
+}
+
+/// The nearest positive semi-definite matrix (negative eigenvalues set to 0);
+/// fixed sizes for the common cases, which are many times faster.
+template <int N>
+Eigen::MatrixXd projected(const Eigen::MatrixXd& h) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> eigen(h);
+  return eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() * eigen.eigenvectors().transpose();
+}
+Eigen::MatrixXd positive_semidefinite(const Eigen::MatrixXd& h) {
+  switch (h.rows()) {
+    case 2: return projected<2>(h);
+    case 4: return projected<4>(h);
+    default: return projected<6>(h);
+  }
+}
+
+/// The relaxation's energy measured on the surfaces, triangle by triangle:
+/// source area times q^2 (q of chord_energy, from the vertex map's images),
+/// infinite where measure_distortion counts the triangle flipped.
+struct MeasuredEnergy {
+  double energy = 0, worst_ratio = 1;
+};
+
+/// Adds triangle f to e; returns its source area.
+double add_measured(const embed::RefinableMesh& source, const VertexMap& map, const embed::RefinableMesh& target,
+                    int f, double area_weight, double scale_squared, MeasuredEnergy& e) {
+  const TriangleImage t = triangle_image(source, map, target, f);
+  // As conformal_ratio judges it, from one pair of singular values.
+  const Eigen::Vector2d s = singular_values(t.jacobian);
+  if (t.state != TriangleImage::State::Mapped || !(s[1] > 0)) {
+    e.energy = std::numeric_limits<double>::infinity();
+    return t.source_area;
+  }
+  const double r = s[0] / s[1], a = s[0] * s[1] / scale_squared;
+  const double q = r + 1 / r + area_weight * (a + 1 / a);
+  e.energy += t.source_area * q * q;
+  e.worst_ratio = std::max(e.worst_ratio, r);
+  return t.source_area;
+}
+
+/// Projected Newton on all free images at once (Teran et al. 2005: each
+/// triangle's Hessian made positive semi-definite; Eigen's sparse Cholesky).
+/// Each image moves in the tangent plane of the target face under it and is
+/// put back onto the surface by the closest point; a step is kept if the
+/// measured energy falls, no triangle flips and the largest conformal ratio
+/// stays within max(its value, `worst_allowed`). `free` marks the images
+/// that may move; every triangle round them must be mapped. Returns the
+/// steps taken.
+int newton_relax(const embed::RefinableMesh& source, VertexMap& map, const embed::RefinableMesh& target,
+                 const SurfaceLocator& on_target, const std::vector<char>& free, const std::vector<char>& counted,
+                 double area_weight, double scale_squared, double worst_allowed, int max_steps,
+                 double relative_tolerance) {
+  const int n = source.num_vertices();
+  std::vector<int> variable(n, -1);
+  int num_variables = 0;
+  for (int v = 0; v < n; ++v)
+    if (free[v]) variable[v] = num_variables++;
+  if (num_variables == 0) return 0;
+  std::vector<int> triangles;
+  for (int f = 0; f < source.num_faces(); ++f) {
+    if (!counted[f]) continue;
+    const auto fv = source.face_vertices(f);
+    if (free[fv[0]] || free[fv[1]] || free[fv[2]]) triangles.push_back(f);
+  }
+  std::vector<Eigen::Matrix2d> source_inverse(triangles.size());
+  std::vector<double> weight(triangles.size());
+  double total_area = 0;
+  for (size_t i = 0; i < triangles.size(); ++i) {
+    const auto fv = source.face_vertices(triangles[i]);
+    const Eigen::Vector3d e1 = source.position(fv[1]) - source.position(fv[0]),
+                          e2 = source.position(fv[2]) - source.position(fv[0]);
+    source_inverse[i] = edge_frame(e1, e2).inverse();
+    weight[i] = 0.5 * e1.cross(e2).norm();
+    total_area += weight[i];
+  }
+  for (double& w : weight) w /= total_area;
+  // The measured energy of the triangles round free images; infinite where
+  // one breaks the flip test or a conformal ratio is above `bound`.
+  auto measured = [&](double bound) {
+    MeasuredEnergy total;
+    for (int f : triangles) {
+      MeasuredEnergy e;
+      add_measured(source, map, target, f, area_weight, scale_squared, e);
+      total.energy += e.worst_ratio > bound ? std::numeric_limits<double>::infinity() : e.energy;
+      total.worst_ratio = std::max(total.worst_ratio, e.worst_ratio);
+    }
+    total.energy /= total_area;
+    return total;
+  };
+  MeasuredEnergy now = measured(std::numeric_limits<double>::infinity());
+  if (std::isinf(now.energy)) return 0;
+
+  std::vector<Eigen::Vector3d> y(n);
+  std::vector<Eigen::Matrix<double, 3, 2>> tangent(n);
+  std::vector<double> reach(n);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  bool pattern_analyzed = false;
+  double damping = 1e-3;
+  std::vector<Eigen::Triplet<double>> entries;
+  int steps = 0;
+  for (; steps < max_steps; ++steps) {
+    for (int v = 0; v < n; ++v) {
+      if (map.image[v].face < 0) continue;
+      y[v] = position(target, map.image[v]);
+      if (!free[v]) continue;
+      const Eigen::Vector3d normal = target.face_area_normal(map.image[v].face).normalized();
+      tangent[v].col(0) = normal.unitOrthogonal();
+      tangent[v].col(1) = normal.cross(tangent[v].col(0));
+    }
+    // How far an image may move in one step: its mean image edge. The
+    // closest point of a longer move may land on another part of the surface.
+    std::fill(reach.begin(), reach.end(), 0.0);
+    std::vector<int> edges_at(n, 0);
+    for (int f : triangles) {
+      const auto fv = source.face_vertices(f);
+      for (int k = 0; k < 3; ++k) {
+        reach[fv[k]] += (y[fv[(k + 1) % 3]] - y[fv[k]]).norm() + (y[fv[(k + 2) % 3]] - y[fv[k]]).norm();
+        edges_at[fv[k]] += 2;
+      }
+    }
+    for (int v = 0; v < n; ++v)
+      if (edges_at[v] > 0) reach[v] /= edges_at[v];
+    const double bound = std::max(now.worst_ratio, worst_allowed);
+    // Held this step: the corners of triangles close to the flip test's edge
+    // (it reads the target's normals, which the energy does not see) or to
+    // the bound. A step that would break either is cut short by the line
+    // search, however far the rest of the map wants to go.
+    std::vector<char> moving = free;
+    for (int f : triangles) {
+      const auto fv = source.face_vertices(f);
+      MeasuredEnergy e;
+      add_measured(source, map, target, f, area_weight, scale_squared, e);
+      Eigen::Vector3d surface_normal = Eigen::Vector3d::Zero();
+      for (int v : fv) surface_normal += target.face_area_normal(map.image[v].face).normalized();
+      const double margin =
+          (y[fv[1]] - y[fv[0]]).cross(y[fv[2]] - y[fv[0]]).normalized().dot(surface_normal.normalized());
+      if (margin < 0.3 || e.worst_ratio > 0.9 * bound)
+        for (int v : fv) moving[v] = 0;
+    }
+    // The projected-Newton step for the moving images, damped
+    // (Levenberg-Marquardt: the Hessian's diagonal added `damping` times).
+    auto solve = [&](Eigen::VectorXd& gradient) {
+      gradient = Eigen::VectorXd::Zero(2 * num_variables);
+      entries.clear();
+      for (int v = 0; v < n; ++v)
+        if (free[v] && !moving[v])
+          for (int r = 0; r < 2; ++r) entries.emplace_back(2 * variable[v] + r, 2 * variable[v] + r, 1.0);
+      for (size_t i = 0; i < triangles.size(); ++i) {
+        const auto fv = source.face_vertices(triangles[i]);
+        std::array<int, 3> local{};
+        int m = 0;
+        for (int k = 0; k < 3; ++k)
+          if (moving[fv[k]]) local[m++] = k;
+        if (m == 0) continue;
+        const std::array<Eigen::Vector3d, 3> corners{y[fv[0]], y[fv[1]], y[fv[2]]};
+        Eigen::Matrix3d g;
+        chord_energy(source_inverse[i], corners, area_weight, scale_squared, &g);
+        // The Hessian in the tangent directions of the moving corners, by
+        // central differences of the gradient.
+        Eigen::MatrixXd h(2 * m, 2 * m);
+        const double eps = 1e-6 * ((corners[1] - corners[0]).norm() + (corners[2] - corners[0]).norm());
+        for (int a = 0; a < m; ++a)
+          for (int c = 0; c < 2; ++c) {
+            Eigen::Matrix3d plus, minus;
+            auto moved = corners;
+            moved[local[a]] = corners[local[a]] + eps * tangent[fv[local[a]]].col(c);
+            chord_energy(source_inverse[i], moved, area_weight, scale_squared, &plus);
+            moved[local[a]] = corners[local[a]] - eps * tangent[fv[local[a]]].col(c);
+            chord_energy(source_inverse[i], moved, area_weight, scale_squared, &minus);
+            for (int b = 0; b < m; ++b)
+              h.block<2, 1>(2 * b, 2 * a + c) =
+                  tangent[fv[local[b]]].transpose() * (plus - minus).col(local[b]) / (2 * eps);
+          }
+        h = 0.5 * (h + h.transpose()).eval();
+        if (!h.allFinite()) continue;
+        h = positive_semidefinite(h);
+        for (int a = 0; a < m; ++a) {
+          const int va = variable[fv[local[a]]];
+          gradient.segment<2>(2 * va) += weight[i] * tangent[fv[local[a]]].transpose() * g.col(local[a]);
+          for (int b = 0; b < m; ++b)
+            for (int r = 0; r < 2; ++r)
+              for (int c = 0; c < 2; ++c)
+                entries.emplace_back(2 * va + r, 2 * variable[fv[local[b]]] + c, weight[i] * h(2 * a + r, 2 * b + c));
+        }
+      }
+      Eigen::SparseMatrix<double> hessian(2 * num_variables, 2 * num_variables);
+      hessian.setFromTriplets(entries.begin(), entries.end());
+      const Eigen::VectorXd diagonal = hessian.diagonal();
+      for (int i = 0; i < 2 * num_variables; ++i) hessian.coeffRef(i, i) += damping * diagonal[i] + 1e-12;
+      if (!pattern_analyzed) {
+        solver.analyzePattern(hessian);
+        pattern_analyzed = true;
+      }
+      solver.factorize(hessian);
+      if (solver.info() != Eigen::Success) return Eigen::VectorXd();
+      return Eigen::VectorXd(solver.solve(-gradient));
+    };
+    const std::vector<SurfacePoint> before = map.image;
+    Eigen::VectorXd gradient;
+    const Eigen::VectorXd step = solve(gradient);
+    if (step.size() == 0 || !step.allFinite() || !(step.dot(gradient) < 0)) break;
+    const double slope = step.dot(gradient);
+    double longest = 0;
+    for (int v = 0; v < n; ++v)
+      if (moving[v]) longest = std::max(longest, step.segment<2>(2 * variable[v]).norm() / reach[v]);
+    // Too long a step is cut to the reach, and the next one damped more; a
+    // full step that is kept lets the next be damped less.
+    if (longest > 1) damping *= 4;
+    bool stepped = false, full = false;
+    MeasuredEnergy trial;
+    for (double alpha = std::min(1.0, 1 / longest); alpha > 1e-3 && !stepped; alpha *= 0.5) {
+      // A held image keeps its face: the flip test reads the normals of
+      // the faces under the corners, and a point on an edge has two.
+      for (int v = 0; v < n; ++v)
+        if (free[v])
+          map.image[v] = moving[v] ? on_target.locate(y[v] + alpha * tangent[v] * step.segment<2>(2 * variable[v]))
+                                   : before[v];
+      trial = measured(bound);
+      stepped = trial.energy < now.energy + 1e-4 * alpha * slope;
+      full = stepped && alpha == 1;
+    }
+    if (!stepped) {
+      map.image = before;
+      break;
+    }
+    if (full && longest <= 1) damping = std::max(damping / 4, 1e-6);
+    const double gain = now.energy - trial.energy;
+    now = trial;
+    if (gain < relative_tolerance * now.energy) {
+      ++steps;
+      break;
+    }
+  }
+  return steps;
+}
+
 }  // namespace
 
 VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexMap& map,
                                      const embed::RefinableMesh& target, const SurfaceLocator& on_target,
                                      const std::vector<int>& fixed_vertices, const VertexMapRelaxSettings& settings) {
   const VertexStars stars = vertex_stars(source, map, fixed_vertices);
-  // The measured energy, on the surfaces: per triangle its source area times
-  // q^2, q = s1/s2 + s2/s1 + w (a + 1/a), a = s1 s2 over the map's overall
-  // area scale (MIPS alone lets the areas drift far), infinite where
-  // measure_distortion counts the triangle flipped.
+  // The energy's area term is relative to the map's overall area scale
+  // (MIPS alone lets the areas drift far).
   double source_area = 0, image_area = 0;
   for (int f = 0; f < source.num_faces(); ++f) {
     const TriangleImage t = triangle_image(source, map, target, f);
@@ -733,23 +999,9 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
     image_area += t.image_area;
   }
   const double scale_squared = source_area > 0 && image_area > 0 ? image_area / source_area : 1.0;
-  struct Energy {
-    double energy = 0, worst_ratio = 1;
-  };
-  // Adds triangle f to e; returns its source area.
+  using Energy = MeasuredEnergy;
   auto measure = [&](int f, Energy& e) {
-    const TriangleImage t = triangle_image(source, map, target, f);
-    // As conformal_ratio judges it, from one pair of singular values.
-    const Eigen::Vector2d s = singular_values(t.jacobian);
-    if (t.state != TriangleImage::State::Mapped || !(s[1] > 0)) {
-      e.energy = std::numeric_limits<double>::infinity();
-      return t.source_area;
-    }
-    const double r = s[0] / s[1], a = s[0] * s[1] / scale_squared;
-    const double q = r + 1 / r + settings.area_weight * (a + 1 / a);
-    e.energy += t.source_area * q * q;
-    e.worst_ratio = std::max(e.worst_ratio, r);
-    return t.source_area;
+    return add_measured(source, map, target, f, settings.area_weight, scale_squared, e);
   };
   auto star = [&](int v) {
     Energy e;
@@ -777,7 +1029,9 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
   result.energy_before = result.energy_after = start_energy.energy;
   const std::vector<SurfacePoint> start_images = map.image;
   const int n = source.num_vertices();
-  for (int sweep = 0; sweep < settings.max_sweeps; ++sweep) {
+  // One Gauss-Seidel sweep: each image in turn to the minimum of its
+  // star's energy, its neighbours held. Returns the moves made.
+  auto sweep = [&] {
     int sweep_moves = 0;
     for (int v = 0; v < n; ++v) {
       if (stars.fixed[v] || map.image[v].face < 0 || stars.faces_at[v].empty()) continue;
@@ -841,12 +1095,42 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
       if (!moved) map.image[v] = start;
       sweep_moves += moved;
     }
-    result.moves += sweep_moves;
-    ++result.sweeps;
-    const double energy = total_energy().energy;
-    const double gain = result.energy_after - energy;
-    result.energy_after = energy;
-    if (sweep_moves == 0 || !(gain > settings.relative_tolerance * energy)) break;
+    return sweep_moves;
+  };
+  // Newton may move what the sweeps may, where every triangle round it is
+  // mapped (the moves of either never flip a triangle, so this holds).
+  std::vector<char> counted(source.num_faces(), 0), free(n, 0);
+  for (int f = 0; f < source.num_faces(); ++f) {
+    Energy e;
+    measure(f, e);
+    counted[f] = !std::isinf(e.energy);
+  }
+  for (int v = 0; v < n; ++v) {
+    free[v] = !stars.fixed[v] && map.image[v].face >= 0 && !stars.faces_at[v].empty();
+    for (int f : stars.faces_at[v]) free[v] = free[v] && counted[f];
+  }
+  // The sweeps settle each star but move a region as a whole only slowly;
+  // Newton's steps on all images together do that, and the sweeps after
+  // them settle what the steps left near the flip test and the bound.
+  for (int round = 0; round < settings.max_rounds; ++round) {
+    const double round_start = result.energy_after;
+    while (result.sweeps < settings.max_sweeps) {
+      const int sweep_moves = sweep();
+      result.moves += sweep_moves;
+      ++result.sweeps;
+      const double energy = total_energy().energy;
+      const double gain = result.energy_after - energy;
+      result.energy_after = energy;
+      if (sweep_moves == 0 || !(gain > settings.relative_tolerance * energy)) break;
+    }
+    if (settings.newton_steps == 0) break;
+    // Its steps go on to a hundredth of the sweeps' tolerance: each is
+    // dearer than a sweep but gains more.
+    result.newton_steps += newton_relax(source, map, target, on_target, free, counted, settings.area_weight,
+                                        scale_squared, worst_allowed, settings.newton_steps,
+                                        settings.relative_tolerance / 100);
+    result.energy_after = total_energy().energy;
+    if (!(round_start - result.energy_after > settings.relative_tolerance * result.energy_after)) break;
   }
   Eigen::Vector3d lo = target.position(0), hi = lo;
   for (int v = 0; v < target.num_vertices(); ++v) {
@@ -1074,7 +1358,7 @@ CrossParameterization cross_parameterize(const embed::PathNetwork& a, const embe
     result.distortion_b_to_a = measure_distortion(b_mesh, result.b_to_a, a_mesh);
     auto summary = [](const VertexMapRelaxation& r) {
       return "energy " + std::to_string(r.energy_before) + " -> " + std::to_string(r.energy_after) + " in " +
-             std::to_string(r.sweeps) + " sweeps";
+             std::to_string(r.sweeps) + " sweeps and " + std::to_string(r.newton_steps) + " Newton steps";
     };
     say("map: vertex maps relaxed, A -> B " + summary(result.relaxation_a_to_b) + ", B -> A " +
         summary(result.relaxation_b_to_a));

@@ -312,9 +312,7 @@ TEST_CASE("relax_vertex_map: a jittered identity relaxes back towards the identi
                    << jitter << " -> " << distance_to_identity(jittered));
     REQUIRE(r.moves > 0);
     REQUIRE(r.energy_after < r.energy_before);
-    // Most of the excess over the isometric energy goes; what stays is a
-    // smooth slide of the images (about half the distance), which costs the
-    // energy little and the sweeps a long time.
+    // Most of the excess over the isometric energy goes.
     REQUIRE(r.energy_after >= isometric - 1e-9);
     REQUIRE(r.energy_after - isometric < 0.1 * (r.energy_before - isometric));
     REQUIRE(distance_to_identity(jittered) < jitter);
@@ -325,6 +323,40 @@ TEST_CASE("relax_vertex_map: a jittered identity relaxes back towards the identi
       REQUIRE(jittered.image[v].barycentric == start.image[v].barycentric);
     }
     REQUIRE(r.max_shift > 0);
+  }
+  SECTION("Newton's steps go below what the sweeps alone reach") {
+    const map::VertexMap start = jittered;
+    map::VertexMap swept = jittered;
+    map::VertexMapRelaxSettings sweeps_only;
+    sweeps_only.newton_steps = 0;
+    const map::VertexMapRelaxation s = map::relax_vertex_map(sphere, swept, sphere, locator, fixed, sweeps_only);
+    REQUIRE(s.newton_steps == 0);
+    // Newton alone (it holds the worst triangles, which the sweeps settle),
+    // then both (the default).
+    map::VertexMap stepped = jittered;
+    map::VertexMapRelaxSettings newton_only;
+    newton_only.max_sweeps = 0;
+    const map::VertexMapRelaxation n = map::relax_vertex_map(sphere, stepped, sphere, locator, fixed, newton_only);
+    const map::VertexMapRelaxation both = map::relax_vertex_map(sphere, jittered, sphere, locator, fixed);
+    INFO("excess over the isometric energy: " << s.energy_before - isometric << " -> sweeps " << s.energy_after - isometric
+                                              << ", Newton " << n.energy_after - isometric << ", both "
+                                              << both.energy_after - isometric);
+    REQUIRE(n.sweeps == 0);
+    REQUIRE(n.newton_steps > 0);
+    REQUIRE(n.energy_after < n.energy_before);
+    for (const map::VertexMap* m : {&stepped, &jittered}) {
+      REQUIRE(reversed(*m) == 0);
+      REQUIRE(map::measure_distortion(sphere, *m, sphere).max_conformal_ratio <= worst_before);
+      for (int v : fixed) {
+        REQUIRE(m->image[v].face == start.image[v].face);
+        REQUIRE(m->image[v].barycentric == start.image[v].barycentric);
+      }
+    }
+    // The sweeps leave a smooth slide of the images, which Newton's steps
+    // on all of them together take out.
+    REQUIRE(both.newton_steps > 0);
+    REQUIRE(both.energy_after >= isometric - 1e-9);
+    REQUIRE(both.energy_after - isometric < 0.5 * (s.energy_after - isometric));
   }
   SECTION("the identity itself is left as it is") {
     const map::VertexMapRelaxation r = map::relax_vertex_map(sphere, identity, sphere, locator, fixed);

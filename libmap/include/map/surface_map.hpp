@@ -94,10 +94,17 @@ struct VertexMapRelaxSettings {
   /// largest never rises: the energy is a sum, and would otherwise trade its
   /// worst triangles for the rest.
   double conformal_allowance = 3;
+  /// Rounds of sweeps (until a sweep gains less than the tolerance, at most
+  /// max_sweeps in all) each followed by up to `newton_steps` projected-Newton
+  /// steps on all images together; the rounds end when one gains less than
+  /// the tolerance. newton_steps 0: sweeps only.
+  int max_rounds = 8;
+  int newton_steps = 10;
 };
 
 struct VertexMapRelaxation {
-  int sweeps = 0, moves = 0;
+  int sweeps = 0, newton_steps = 0;
+  int moves = 0;  ///< the sweeps' (a vertex may move in several)
   /// Mean per source area, over the unflipped triangles, of q^2 with
   /// q = s1/s2 + s2/s1 + area_weight (a + 1/a), a = s1 s2 over the map's
   /// overall area ratio before the relaxation ((2 + 2 area_weight)^2 =
@@ -191,12 +198,15 @@ int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, cons
                         const SurfaceLocator& on_target, const std::vector<int>& fixed_vertices, double worst_allowed);
 
 /// Lowers the distortion of a vertex map on the surfaces (the energy of
-/// VertexMapRelaxation). Sweeps over the vertices (those in `fixed_vertices`,
-/// next to an unmapped vertex or of a flipped triangle stay): each goes to
-/// the minimum of its triangles' energy with its neighbours held (Newton's
-/// method in the plane of its image triangles, then put onto `target`) if the
-/// energy measured on the surface falls, no triangle round it flips, and its
-/// conformal ratios stay within the bound of `conformal_allowance`.
+/// VertexMapRelaxation); the images of `fixed_vertices`, of vertices next to
+/// an unmapped one and of flipped triangles stay. Sweeps over the vertices:
+/// each goes to the minimum of its triangles' energy with its neighbours held
+/// (Newton's method in the plane of its image triangles, then put onto
+/// `target`) if the energy measured on the surface falls, no triangle round
+/// it flips, and its conformal ratios stay within the bound of
+/// `conformal_allowance`. After the sweeps, projected-Newton steps on all
+/// images together (each in its tangent plane, then put onto `target`),
+/// kept on the same three conditions for the whole map; then sweeps again.
 VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexMap& map,
                                      const embed::RefinableMesh& target, const SurfaceLocator& on_target,
                                      const std::vector<int>& fixed_vertices,
