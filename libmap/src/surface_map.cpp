@@ -721,7 +721,7 @@ Eigen::Vector2d minimize_flat_star(const FlatStar& star, double spacing) {
 
 /// q^2 of one source triangle (the inverse of its edge frame given) whose
 /// image has the corners y in space, and, if asked, its gradient by corner
-/// (columns). Infinity where the image has no area. The Jacobian is taken
+/// (columns). Infinity (and a NaN gradient) where the image has no area. The Jacobian is taken
 /// between the triangles' own planes, so no projection can fold it.
 double chord_energy(const Eigen::Matrix2d& source_inverse, const std::array<Eigen::Vector3d, 3>& y,
                     double area_weight, double scale_squared, Eigen::Matrix3d* gradient) {
@@ -730,7 +730,10 @@ double chord_energy(const Eigen::Matrix2d& source_inverse, const std::array<Eige
   const Eigen::Matrix<double, 3, 2> j = edges * source_inverse;
   const Eigen::Matrix2d g = j.transpose() * j;
   const double det = g.determinant();
-  if (!(det > 0)) return std::numeric_limits<double>::infinity();
+  if (!(det > 0)) {
+    if (gradient) gradient->setConstant(std::numeric_limits<double>::quiet_NaN());
+    return std::numeric_limits<double>::infinity();
+  }
   // r = s1 s2, |J|^2 = s1^2 + s2^2: q = |J|^2 / r + w (r / A + A / r).
   const double r = std::sqrt(det), frobenius = g.trace();
   const double q = frobenius / r + area_weight * (r / scale_squared + scale_squared / r);
@@ -896,6 +899,13 @@ int newton_relax(const embed::RefinableMesh& source, VertexMap& map, const embed
           for (int r = 0; r < 2; ++r) entries.emplace_back(2 * variable[v] + r, 2 * variable[v] + r, 1.0);
       for (size_t i = 0; i < triangles.size(); ++i) {
         const auto fv = source.face_vertices(triangles[i]);
+        // Zeros between all free corners: the solver's pattern is analysed
+        // once, so it must not change with the images held.
+        for (int a : fv)
+          for (int b : fv)
+            if (free[a] && free[b])
+              for (int r = 0; r < 2; ++r)
+                for (int c = 0; c < 2; ++c) entries.emplace_back(2 * variable[a] + r, 2 * variable[b] + c, 0.0);
         std::array<int, 3> local{};
         int m = 0;
         for (int k = 0; k < 3; ++k)
@@ -904,6 +914,7 @@ int newton_relax(const embed::RefinableMesh& source, VertexMap& map, const embed
         const std::array<Eigen::Vector3d, 3> corners{y[fv[0]], y[fv[1]], y[fv[2]]};
         Eigen::Matrix3d g;
         chord_energy(source_inverse[i], corners, area_weight, scale_squared, &g);
+        if (!g.allFinite()) continue;
         // The Hessian in the tangent directions of the moving corners, by
         // central differences of the gradient.
         Eigen::MatrixXd h(2 * m, 2 * m);
@@ -1112,7 +1123,7 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
   // The sweeps settle each star but move a region as a whole only slowly;
   // Newton's steps on all images together do that, and the sweeps after
   // them settle what the steps left near the flip test and the bound.
-  for (int round = 0; round < settings.max_rounds; ++round) {
+  for (int round = 0; round < std::max(1, settings.max_rounds); ++round) {
     const double round_start = result.energy_after;
     while (result.sweeps < settings.max_sweeps) {
       const int sweep_moves = sweep();
@@ -1123,7 +1134,7 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
       result.energy_after = energy;
       if (sweep_moves == 0 || !(gain > settings.relative_tolerance * energy)) break;
     }
-    if (settings.newton_steps == 0) break;
+    if (settings.newton_steps <= 0) break;
     // Its steps go on to a hundredth of the sweeps' tolerance: each is
     // dearer than a sweep but gains more.
     result.newton_steps += newton_relax(source, map, target, on_target, free, counted, settings.area_weight,

@@ -300,6 +300,8 @@ TEST_CASE("relax_vertex_map: a jittered identity relaxes back towards the identi
   auto reversed = [&](const map::VertexMap& m) { return reversed_on_sphere(sphere, m); };
   REQUIRE(reversed(jittered) == 0);
   const double jitter = distance_to_identity(jittered);
+  // Compared with a relative 1e-12: measure_distortion divides by the map's
+  // overall scale, so even a triangle that did not move drifts by round-off.
   const double worst_before = map::measure_distortion(sphere, jittered, sphere).max_conformal_ratio;
   const std::vector<int> fixed = {0, 5, 17, 40, 71};
   // Every triangle's least energy.
@@ -317,7 +319,7 @@ TEST_CASE("relax_vertex_map: a jittered identity relaxes back towards the identi
     REQUIRE(r.energy_after - isometric < 0.1 * (r.energy_before - isometric));
     REQUIRE(distance_to_identity(jittered) < jitter);
     REQUIRE(reversed(jittered) == 0);
-    REQUIRE(map::measure_distortion(sphere, jittered, sphere).max_conformal_ratio <= worst_before);
+    REQUIRE(map::measure_distortion(sphere, jittered, sphere).max_conformal_ratio <= worst_before * (1 + 1e-12));
     for (int v : fixed) {
       REQUIRE(jittered.image[v].face == start.image[v].face);
       REQUIRE(jittered.image[v].barycentric == start.image[v].barycentric);
@@ -346,7 +348,7 @@ TEST_CASE("relax_vertex_map: a jittered identity relaxes back towards the identi
     REQUIRE(n.energy_after < n.energy_before);
     for (const map::VertexMap* m : {&stepped, &jittered}) {
       REQUIRE(reversed(*m) == 0);
-      REQUIRE(map::measure_distortion(sphere, *m, sphere).max_conformal_ratio <= worst_before);
+      REQUIRE(map::measure_distortion(sphere, *m, sphere).max_conformal_ratio <= worst_before * (1 + 1e-12));
       for (int v : fixed) {
         REQUIRE(m->image[v].face == start.image[v].face);
         REQUIRE(m->image[v].barycentric == start.image[v].barycentric);
