@@ -377,6 +377,9 @@ struct TriangleImage {
   enum class State { Unmapped, Flipped, Mapped } state = State::Unmapped;
   Eigen::Matrix2d jacobian = Eigen::Matrix2d::Zero();
   double source_area = 0, image_area = 0;
+  /// Cosine between the image's normal and the target's there (the flip
+  /// test's margin); 0 where unmapped.
+  double facing = 0;
 };
 
 /// A triangle's edge vectors u, w in its own orthonormal frame (x along u),
@@ -403,6 +406,7 @@ TriangleImage triangle_image(const embed::RefinableMesh& source, const VertexMap
   const Eigen::Vector3d image_normal = f1.cross(f2);
   t.source_area = 0.5 * e1.cross(e2).norm();
   t.image_area = 0.5 * image_normal.norm();
+  t.facing = image_normal.normalized().dot(surface_normal.normalized());
   if (!(image_normal.dot(surface_normal) > 0)) {
     t.state = TriangleImage::State::Flipped;
     return t;
@@ -879,86 +883,76 @@ int newton_relax(const embed::RefinableMesh& source, VertexMap& map, const embed
     // search, however far the rest of the map wants to go.
     std::vector<char> moving = free;
     for (int f : triangles) {
-      const auto fv = source.face_vertices(f);
-      MeasuredEnergy e;
-      add_measured(source, map, target, f, area_weight, scale_squared, e);
-      Eigen::Vector3d surface_normal = Eigen::Vector3d::Zero();
-      for (int v : fv) surface_normal += target.face_area_normal(map.image[v].face).normalized();
-      const double margin =
-          (y[fv[1]] - y[fv[0]]).cross(y[fv[2]] - y[fv[0]]).normalized().dot(surface_normal.normalized());
-      if (margin < 0.3 || e.worst_ratio > 0.9 * bound)
-        for (int v : fv) moving[v] = 0;
+      const TriangleImage t = triangle_image(source, map, target, f);
+      if (t.facing < 0.3 || conformal_ratio(t) > 0.9 * bound)
+        for (int v : source.face_vertices(f)) moving[v] = 0;
     }
     // The projected-Newton step for the moving images, damped
     // (Levenberg-Marquardt: the Hessian's diagonal added `damping` times).
-    auto solve = [&](Eigen::VectorXd& gradient) {
-      gradient = Eigen::VectorXd::Zero(2 * num_variables);
-      entries.clear();
-      for (int v = 0; v < n; ++v)
-        if (free[v] && !moving[v])
-          for (int r = 0; r < 2; ++r) entries.emplace_back(2 * variable[v] + r, 2 * variable[v] + r, 1.0);
-      for (size_t i = 0; i < triangles.size(); ++i) {
-        const auto fv = source.face_vertices(triangles[i]);
-        // Zeros between all free corners: the solver's pattern is analysed
-        // once, so it must not change with the images held.
-        for (int a : fv)
-          for (int b : fv)
-            if (free[a] && free[b])
-              for (int r = 0; r < 2; ++r)
-                for (int c = 0; c < 2; ++c) entries.emplace_back(2 * variable[a] + r, 2 * variable[b] + c, 0.0);
-        std::array<int, 3> local{};
-        int m = 0;
-        for (int k = 0; k < 3; ++k)
-          if (moving[fv[k]]) local[m++] = k;
-        if (m == 0) continue;
-        const std::array<Eigen::Vector3d, 3> corners{y[fv[0]], y[fv[1]], y[fv[2]]};
-        Eigen::Matrix3d g;
-        chord_energy(source_inverse[i], corners, area_weight, scale_squared, &g);
-        if (!g.allFinite()) continue;
-        // The Hessian in the tangent directions of the moving corners, by
-        // central differences of the gradient.
-        Eigen::MatrixXd h(2 * m, 2 * m);
-        const double eps = 1e-6 * ((corners[1] - corners[0]).norm() + (corners[2] - corners[0]).norm());
-        for (int a = 0; a < m; ++a)
-          for (int c = 0; c < 2; ++c) {
-            Eigen::Matrix3d plus, minus;
-            auto moved = corners;
-            moved[local[a]] = corners[local[a]] + eps * tangent[fv[local[a]]].col(c);
-            chord_energy(source_inverse[i], moved, area_weight, scale_squared, &plus);
-            moved[local[a]] = corners[local[a]] - eps * tangent[fv[local[a]]].col(c);
-            chord_energy(source_inverse[i], moved, area_weight, scale_squared, &minus);
-            for (int b = 0; b < m; ++b)
-              h.block<2, 1>(2 * b, 2 * a + c) =
-                  tangent[fv[local[b]]].transpose() * (plus - minus).col(local[b]) / (2 * eps);
-          }
-        h = 0.5 * (h + h.transpose()).eval();
-        if (!h.allFinite()) continue;
-        h = positive_semidefinite(h);
-        for (int a = 0; a < m; ++a) {
-          const int va = variable[fv[local[a]]];
-          gradient.segment<2>(2 * va) += weight[i] * tangent[fv[local[a]]].transpose() * g.col(local[a]);
-          for (int b = 0; b < m; ++b)
+    Eigen::VectorXd gradient = Eigen::VectorXd::Zero(2 * num_variables);
+    entries.clear();
+    for (int v = 0; v < n; ++v)
+      if (free[v] && !moving[v])
+        for (int r = 0; r < 2; ++r) entries.emplace_back(2 * variable[v] + r, 2 * variable[v] + r, 1.0);
+    for (size_t i = 0; i < triangles.size(); ++i) {
+      const auto fv = source.face_vertices(triangles[i]);
+      // Zeros between all free corners: the solver's pattern is analysed
+      // once, so it must not change with the images held.
+      for (int a : fv)
+        for (int b : fv)
+          if (free[a] && free[b])
             for (int r = 0; r < 2; ++r)
-              for (int c = 0; c < 2; ++c)
-                entries.emplace_back(2 * va + r, 2 * variable[fv[local[b]]] + c, weight[i] * h(2 * a + r, 2 * b + c));
+              for (int c = 0; c < 2; ++c) entries.emplace_back(2 * variable[a] + r, 2 * variable[b] + c, 0.0);
+      std::array<int, 3> local{};
+      int m = 0;
+      for (int k = 0; k < 3; ++k)
+        if (moving[fv[k]]) local[m++] = k;
+      if (m == 0) continue;
+      const std::array<Eigen::Vector3d, 3> corners{y[fv[0]], y[fv[1]], y[fv[2]]};
+      Eigen::Matrix3d g;
+      chord_energy(source_inverse[i], corners, area_weight, scale_squared, &g);
+      if (!g.allFinite()) continue;
+      // The Hessian in the tangent directions of the moving corners, by
+      // central differences of the gradient.
+      Eigen::MatrixXd h(2 * m, 2 * m);
+      const double eps = 1e-6 * ((corners[1] - corners[0]).norm() + (corners[2] - corners[0]).norm());
+      for (int a = 0; a < m; ++a)
+        for (int c = 0; c < 2; ++c) {
+          Eigen::Matrix3d plus, minus;
+          auto moved = corners;
+          moved[local[a]] = corners[local[a]] + eps * tangent[fv[local[a]]].col(c);
+          chord_energy(source_inverse[i], moved, area_weight, scale_squared, &plus);
+          moved[local[a]] = corners[local[a]] - eps * tangent[fv[local[a]]].col(c);
+          chord_energy(source_inverse[i], moved, area_weight, scale_squared, &minus);
+          for (int b = 0; b < m; ++b)
+            h.block<2, 1>(2 * b, 2 * a + c) =
+                tangent[fv[local[b]]].transpose() * (plus - minus).col(local[b]) / (2 * eps);
         }
+      h = 0.5 * (h + h.transpose()).eval();
+      if (!h.allFinite()) continue;
+      h = positive_semidefinite(h);
+      for (int a = 0; a < m; ++a) {
+        const int va = variable[fv[local[a]]];
+        gradient.segment<2>(2 * va) += weight[i] * tangent[fv[local[a]]].transpose() * g.col(local[a]);
+        for (int b = 0; b < m; ++b)
+          for (int r = 0; r < 2; ++r)
+            for (int c = 0; c < 2; ++c)
+              entries.emplace_back(2 * va + r, 2 * variable[fv[local[b]]] + c, weight[i] * h(2 * a + r, 2 * b + c));
       }
-      Eigen::SparseMatrix<double> hessian(2 * num_variables, 2 * num_variables);
-      hessian.setFromTriplets(entries.begin(), entries.end());
-      const Eigen::VectorXd diagonal = hessian.diagonal();
-      for (int i = 0; i < 2 * num_variables; ++i) hessian.coeffRef(i, i) += damping * diagonal[i] + 1e-12;
-      if (!pattern_analyzed) {
-        solver.analyzePattern(hessian);
-        pattern_analyzed = true;
-      }
-      solver.factorize(hessian);
-      if (solver.info() != Eigen::Success) return Eigen::VectorXd();
-      return Eigen::VectorXd(solver.solve(-gradient));
-    };
+    }
+    Eigen::SparseMatrix<double> hessian(2 * num_variables, 2 * num_variables);
+    hessian.setFromTriplets(entries.begin(), entries.end());
+    const Eigen::VectorXd diagonal = hessian.diagonal();
+    for (int i = 0; i < 2 * num_variables; ++i) hessian.coeffRef(i, i) += damping * diagonal[i] + 1e-12;
+    if (!pattern_analyzed) {
+      solver.analyzePattern(hessian);
+      pattern_analyzed = true;
+    }
+    solver.factorize(hessian);
+    if (solver.info() != Eigen::Success) break;
+    const Eigen::VectorXd step = solver.solve(-gradient);
+    if (!step.allFinite() || !(step.dot(gradient) < 0)) break;
     const std::vector<SurfacePoint> before = map.image;
-    Eigen::VectorXd gradient;
-    const Eigen::VectorXd step = solve(gradient);
-    if (step.size() == 0 || !step.allFinite() || !(step.dot(gradient) < 0)) break;
     const double slope = step.dot(gradient);
     double longest = 0;
     for (int v = 0; v < n; ++v)
