@@ -1166,14 +1166,17 @@ namespace {
 /// of the true energy. A step whose true energy is not lower is halved back
 /// towards its start (the step's injective line search keeps that segment
 /// injective); when halving does not help, the phase ends, and so it does
-/// when a round gains less than `relative_tolerance` of the energy.
+/// when a round gains less than `relative_tolerance` of the energy, or when
+/// `behind` (asked every 10 rounds with the centroids' locations) says so.
 struct Rounds {
   int rounds = 0;
   double energy_start = 0, energy_final = 0;
   std::vector<Chart::Location> located;  ///< `moving`'s centroids in `fixed`
+  bool behind = false;                    ///< ended by `behind`
 };
 Rounds optimize_against(Chart& moving, const Chart& fixed, const quad::PatchMesh& fixed_patches, int max_rounds,
-                        const std::function<void(const std::string&)>& say, double relative_tolerance) {
+                        const std::function<void(const std::string&)>& say, double relative_tolerance,
+                        const std::function<bool(const std::vector<Chart::Location>&)>& behind) {
   Rounds r;
   const auto fixed_metric = corner_metrics(fixed, fixed_patches);
   r.located = locate_centroids(moving, fixed);
@@ -1210,7 +1213,14 @@ Rounds optimize_against(Chart& moving, const Chart& fixed, const quad::PatchMesh
         break;
       }
       ++r.rounds;
-      if (r.rounds % 10 == 0) say("map: round " + std::to_string(r.rounds) + ", energy " + std::to_string(energy));
+      if (r.rounds % 10 == 0) {
+        say("map: round " + std::to_string(r.rounds) + ", energy " + std::to_string(energy));
+        if (behind && behind(r.located)) {
+          r.energy_final = energy;
+          r.behind = true;
+          return r;
+        }
+      }
       if (gain < relative_tolerance * energy) break;
     }
   }
@@ -1218,9 +1228,14 @@ Rounds optimize_against(Chart& moving, const Chart& fixed, const quad::PatchMesh
   return r;
 }
 
+int flipped(const CrossParameterization& m) {
+  return m.distortion_a_to_b.flipped_count + m.distortion_b_to_a.flipped_count;
+}
+
 /// One map through the two charts: both made with `chart_iterations`, then
 /// A's optimized for the composed map in up to `max_rounds` rounds, and B's
-/// after it.
+/// after it; A's map is left unfinished once it flips more than
+/// `flipped_to_beat` triangles.
 struct ChartMap {
   Chart a_chart, b_chart;
   std::vector<Chart::Location> a_in_b;
@@ -1239,7 +1254,7 @@ struct MappedMesh {
 };
 
 ChartMap map_through_charts(const MappedMesh& a_side, const MappedMesh& b_side, int chart_iterations, int max_rounds,
-                            const MapSettings& settings) {
+                            int flipped_to_beat, const MapSettings& settings) {
   const embed::PathNetwork &a = a_side.network, &b = b_side.network;
   const embed::RefinableMesh &a_mesh = a_side.mesh, &b_mesh = b_side.mesh;
   const quad::PatchMesh &a_patches = a_side.patches, &b_patches = b_side.patches;
@@ -1256,35 +1271,52 @@ ChartMap map_through_charts(const MappedMesh& a_side, const MappedMesh& b_side, 
   Chart& a_opt = m.a_chart;
   CrossParameterization& result = m.map;
 
-  const Rounds a_rounds = optimize_against(a_opt, m.b_chart, b_patches, max_rounds, say, settings.relative_tolerance);
+  auto lift = [&] {
+    result.a_to_b = lift_vertices(a, a_mesh, a_patches, a_opt, b, b_mesh, b_side.locator, m.b_chart, m.a_in_b);
+    result.b_to_a = lift_vertices(b, b_mesh, b_patches, m.b_chart, a, a_mesh, a_side.locator, a_opt,
+                                  locate_centroids(m.b_chart, a_opt));
+    result.distortion_a_to_b = measure_distortion(a_mesh, result.a_to_b, b_mesh);
+    result.distortion_b_to_a = measure_distortion(b_mesh, result.b_to_a, a_mesh);
+  };
+  // A map behind the Tutte charts' in flipped triangles after 10 rounds
+  // stayed behind to the end of A's rounds in the benchmarks, and was
+  // dropped in the end but once (ellipsoid -> dumbbell: B's rounds brought
+  // 6 flipped triangles to 0, and the Tutte charts' map relaxes as well
+  // there; docs/BENCHMARKS.md): it is not finished, a third to a half of
+  // the optimization's time saved.
+  auto behind = [&](const std::vector<Chart::Location>& located) {
+    m.a_in_b = located;
+    lift();
+    return flipped(result) > flipped_to_beat;
+  };
+  const Rounds a_rounds =
+      optimize_against(a_opt, m.b_chart, b_patches, max_rounds, say, settings.relative_tolerance, behind);
   result.energy_start = a_rounds.energy_start;
   result.rounds = a_rounds.rounds;
-  double energy = a_rounds.energy_final;
-  m.a_in_b = a_rounds.located;
+  result.energy_final = a_rounds.energy_final;
   if (max_rounds > 0) {
+    if (a_rounds.behind || behind(a_rounds.located)) {
+      say("map: after A's chart " + std::to_string(flipped(result)) + " flipped triangles, more than the " +
+          std::to_string(flipped_to_beat) + " to beat; not optimized further");
+      return m;
+    }
     // A's chart sees B's metric at its own triangles only, while the map
     // B -> A is measured on B's triangles: B's chart then follows A's
     // (on cat/horse 39 -> 29 flipped triangles, max conformal ratio 143 ->
     // 51, docs/BENCHMARKS.md).
-    const Rounds b_rounds = optimize_against(m.b_chart, a_opt, a_patches, max_rounds, say, settings.relative_tolerance);
+    const Rounds b_rounds =
+        optimize_against(m.b_chart, a_opt, a_patches, max_rounds, say, settings.relative_tolerance, nullptr);
     say("map: B's chart against A's, energy " + std::to_string(b_rounds.energy_start) + " -> " +
         std::to_string(b_rounds.energy_final) + " in " + std::to_string(b_rounds.rounds) + " rounds");
     result.rounds += b_rounds.rounds;
     m.a_in_b = locate_centroids(a_opt, m.b_chart);
     const auto b_metric = corner_metrics(m.b_chart, b_patches);
-    energy = composed_energy(a_opt, metric_under(a_opt, m.b_chart, b_metric, m.a_in_b, false));
+    result.energy_final = composed_energy(a_opt, metric_under(a_opt, m.b_chart, b_metric, m.a_in_b, false));
+  } else {
+    m.a_in_b = a_rounds.located;
   }
-  result.energy_final = energy;
-  result.a_to_b = lift_vertices(a, a_mesh, a_patches, a_opt, b, b_mesh, b_side.locator, m.b_chart, m.a_in_b);
-  result.b_to_a = lift_vertices(b, b_mesh, b_patches, m.b_chart, a, a_mesh, a_side.locator, a_opt,
-                                locate_centroids(m.b_chart, a_opt));
-  result.distortion_a_to_b = measure_distortion(a_mesh, result.a_to_b, b_mesh);
-  result.distortion_b_to_a = measure_distortion(b_mesh, result.b_to_a, a_mesh);
+  lift();
   return m;
-}
-
-int flipped(const CrossParameterization& m) {
-  return m.distortion_a_to_b.flipped_count + m.distortion_b_to_a.flipped_count;
 }
 
 }  // namespace
@@ -1305,14 +1337,15 @@ CrossParameterization cross_parameterize(const embed::PathNetwork& a, const embe
   // distortion on every shared pair but, on some, leaves more flipped
   // triangles where the Tutte maps had none (docs/BENCHMARKS.md); until it
   // does not, the user gets the better of the two.
-  ChartMap plain = map_through_charts(a_side, b_side, 0, 0, settings);
+  ChartMap plain = map_through_charts(a_side, b_side, 0, 0, 0, settings);
   say("map: Tutte charts, " + std::to_string(flipped(plain.map)) + " flipped triangles");
   ChartMap kept = std::move(plain);
   // Charts too large to optimize (SeamlessSettings::max_variables) keep their Tutte maps.
   const bool optimizable = kept.a_chart.optimized() && kept.b_chart.optimized();
   if (!optimizable) say("map: the charts are too large to optimize; the Tutte charts' map is kept");
   if (settings.max_rounds > 0 && optimizable) {
-    ChartMap optimized = map_through_charts(a_side, b_side, kChartIterations, settings.max_rounds, settings);
+    ChartMap optimized =
+        map_through_charts(a_side, b_side, kChartIterations, settings.max_rounds, flipped(kept.map), settings);
     say("map: optimized, energy " + std::to_string(optimized.map.energy_start) + " -> " +
         std::to_string(optimized.map.energy_final) + " in " + std::to_string(optimized.map.rounds) + " rounds, " +
         std::to_string(flipped(optimized.map)) + " flipped triangles");
