@@ -224,14 +224,83 @@ int count_inverted(const DistortionProblem& problem, const std::vector<Eigen::Ve
   return inverted;
 }
 
-DistortionResult minimize_distortion(const DistortionProblem& problem, std::vector<Eigen::Vector2d> start,
-                                     const DistortionSettings& settings) {
+struct DistortionSolver::Impl {
+  explicit Impl(const DistortionProblem& shape) : num_variables(shape.num_variables) {
+    const size_t num_triangles = shape.corners.size();
+    corner_variables.resize(num_triangles);
+    // Triangles without energy (slivers) have no entries: with them the
+    // factorization filled in more (the refinements by paths have many).
+    const std::vector<RestShape> shapes = rest_shapes(shape);
+    weighted.resize(num_triangles);
+    std::vector<Eigen::Triplet<double>> pattern_entries;
+    for (size_t t = 0; t < num_triangles; ++t)
+      for (int a = 0; a < 3; ++a) {
+        corner_variables[t][a] = shape.corners[t][a].variable;
+        weighted[t] = shapes[t].weight != 0;
+        for (int b = 0; b < 3; ++b)
+          if (weighted[t] && shape.corners[t][a].variable >= 0 && shape.corners[t][b].variable >= 0)
+            for (int r = 0; r < 2; ++r)
+              for (int c = 0; c < 2; ++c)
+                pattern_entries.emplace_back(2 * shape.corners[t][a].variable + r, 2 * shape.corners[t][b].variable + c,
+                                             0.0);
+      }
+    // Variables that no triangle touches still need a pivot.
+    for (int i = 0; i < 2 * num_variables; ++i) pattern_entries.emplace_back(i, i, 0.0);
+    pattern.resize(2 * num_variables, 2 * num_variables);
+    pattern.setFromTriplets(pattern_entries.begin(), pattern_entries.end());
+    pattern.makeCompressed();
+    auto index_of = [&](int row, int col) {
+      const int* begin = pattern.innerIndexPtr() + pattern.outerIndexPtr()[col];
+      const int* end = pattern.innerIndexPtr() + pattern.outerIndexPtr()[col + 1];
+      return static_cast<int>(std::lower_bound(begin, end, row) - pattern.innerIndexPtr());
+    };
+    entry.assign(num_triangles, {});
+    for (size_t t = 0; t < num_triangles; ++t)
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+          for (int r = 0; r < 2; ++r)
+            for (int c = 0; c < 2; ++c) {
+              const int va = corner_variables[t][a], vb = corner_variables[t][b];
+              entry[t][((a * 3 + b) * 2 + r) * 2 + c] =
+                  weighted[t] && va >= 0 && vb >= 0 ? index_of(2 * va + r, 2 * vb + c) : -1;
+            }
+    diagonal.resize(2 * num_variables);
+    for (int i = 0; i < 2 * num_variables; ++i) diagonal[i] = index_of(i, i);
+  }
+
+  DistortionResult minimize(const DistortionProblem& problem, std::vector<Eigen::Vector2d> start,
+                            const DistortionSettings& settings);
+
+  int num_variables;
+  std::vector<std::array<int, 3>> corner_variables;
+  std::vector<char> weighted;
+  /// The Hessian's entries, all zero; per triangle, where its block of
+  /// corners a and b, row r and column c goes in the values (-1: pinned),
+  /// and where each diagonal entry is.
+  Eigen::SparseMatrix<double> pattern;
+  std::vector<std::array<int, 36>> entry;
+  std::vector<int> diagonal;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  bool analyzed = false;
+};
+
+DistortionResult DistortionSolver::Impl::minimize(const DistortionProblem& problem, std::vector<Eigen::Vector2d> start,
+                                                  const DistortionSettings& settings) {
+  bool same_shape = problem.num_variables == num_variables && problem.corners.size() == corner_variables.size();
+  for (size_t t = 0; same_shape && t < problem.corners.size(); ++t)
+    for (int a = 0; a < 3; ++a) same_shape = same_shape && problem.corners[t][a].variable == corner_variables[t][a];
+  if (!same_shape)
+    throw std::invalid_argument("distortion solver: the problem's triangles use other variables than the solver was made for");
   if (static_cast<int>(start.size()) != problem.num_variables)
     throw std::invalid_argument("distortion solver: " + std::to_string(start.size()) + " start values for " +
                                 std::to_string(problem.num_variables) + " variables");
   if (const int inverted = count_inverted(problem, start); inverted > 0)
     throw std::invalid_argument("distortion solver: the start inverts " + std::to_string(inverted) + " triangles");
   const std::vector<RestShape> shapes = rest_shapes(problem);
+  for (size_t t = 0; t < shapes.size(); ++t)
+    if ((shapes[t].weight != 0) != (weighted[t] != 0))
+      throw std::invalid_argument("distortion solver: triangle " + std::to_string(t) +
+                                  " has energy in one of the problems and none in the other");
   std::vector<Eigen::Matrix<double, 4, 6>> derivatives(shapes.size());
   for (size_t t = 0; t < shapes.size(); ++t) derivatives[t] = jacobian_derivative(shapes[t].inverse, Eigen::Matrix2d::Identity());
 
@@ -247,12 +316,12 @@ DistortionResult minimize_distortion(const DistortionProblem& problem, std::vect
     return result;
   }
 
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
-  bool pattern_analyzed = false;
-  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::SparseMatrix<double> hessian = pattern;
+  double* values = hessian.valuePtr();
   for (int iteration = 1; iteration <= settings.max_iterations; ++iteration) {
     Eigen::VectorXd gradient = Eigen::VectorXd::Zero(2 * n);
-    entries.clear();
+    std::fill(values, values + hessian.nonZeros(), 0.0);
+    double diagonal_scale = 0;
     for (size_t t = 0; t < shapes.size(); ++t) {
       if (shapes[t].weight == 0) continue;
       const auto corners = triangle_corners(problem, t, result.x);
@@ -282,24 +351,21 @@ DistortionResult minimize_distortion(const DistortionProblem& problem, std::vect
           if (cb.variable < 0) continue;
           const Eigen::Matrix2d block = ra.transpose() * h.block<2, 2>(2 * a, 2 * b) * cb.rotation;
           for (int r = 0; r < 2; ++r)
-            for (int c = 0; c < 2; ++c) entries.emplace_back(2 * ca.variable + r, 2 * cb.variable + c, block(r, c));
+            for (int c = 0; c < 2; ++c) {
+              values[entry[t][((a * 3 + b) * 2 + r) * 2 + c]] += block(r, c);
+              if (ca.variable == cb.variable && r == c) diagonal_scale = std::max(diagonal_scale, std::abs(block(r, c)));
+            }
         }
       }
     }
-    // Variables that no weighted triangle touches still need a pivot.
-    double diagonal_scale = 0;
-    for (const auto& e : entries)
-      if (e.row() == e.col()) diagonal_scale = std::max(diagonal_scale, std::abs(e.value()));
     double regularization = 1e-10 * std::max(diagonal_scale, 1e-300);
-    Eigen::SparseMatrix<double> hessian(2 * n, 2 * n);
-    hessian.setFromTriplets(entries.begin(), entries.end());
     Eigen::VectorXd step;
     for (int attempt = 0; attempt < 8; ++attempt, regularization *= 100) {
       Eigen::SparseMatrix<double> regularized = hessian;
-      for (int i = 0; i < 2 * n; ++i) regularized.coeffRef(i, i) += regularization;
-      if (!pattern_analyzed) {
+      for (int i = 0; i < 2 * n; ++i) regularized.valuePtr()[diagonal[i]] += regularization;
+      if (!analyzed) {
         solver.analyzePattern(regularized);
-        pattern_analyzed = true;
+        analyzed = true;
       }
       solver.factorize(regularized);
       if (solver.info() != Eigen::Success) continue;
@@ -308,7 +374,6 @@ DistortionResult minimize_distortion(const DistortionProblem& problem, std::vect
       step.resize(0);
     }
     if (step.size() == 0) step = -gradient;  // the Hessian failed: fall back to steepest descent
-
     std::vector<Eigen::Vector2d> direction(n);
     for (int i = 0; i < n; ++i) direction[i] = step.segment<2>(2 * i);
     const double slope = step.dot(gradient);
@@ -336,6 +401,22 @@ DistortionResult minimize_distortion(const DistortionProblem& problem, std::vect
     }
   }
   return result;
+}
+
+
+DistortionSolver::DistortionSolver(const DistortionProblem& shape) : impl_(std::make_unique<Impl>(shape)) {}
+DistortionSolver::~DistortionSolver() = default;
+DistortionSolver::DistortionSolver(DistortionSolver&&) noexcept = default;
+DistortionSolver& DistortionSolver::operator=(DistortionSolver&&) noexcept = default;
+
+DistortionResult DistortionSolver::minimize(const DistortionProblem& problem, std::vector<Eigen::Vector2d> start,
+                                            const DistortionSettings& settings) {
+  return impl_->minimize(problem, std::move(start), settings);
+}
+
+DistortionResult minimize_distortion(const DistortionProblem& problem, std::vector<Eigen::Vector2d> start,
+                                     const DistortionSettings& settings) {
+  return DistortionSolver(problem).minimize(problem, std::move(start), settings);
 }
 
 }  // namespace quad

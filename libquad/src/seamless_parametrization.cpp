@@ -209,7 +209,8 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
     energy_ = {distortion_energy(problem_, x_, settings.solver)};
     return;
   }
-  DistortionResult solved = minimize_distortion(problem_, x_, settings.solver);
+  solver_ = std::make_unique<DistortionSolver>(problem_);
+  DistortionResult solved = solver_->minimize(problem_, x_, settings.solver);
   x_ = std::move(solved.x);
   energy_ = std::move(solved.energy);
   optimized_ = true;
@@ -251,7 +252,8 @@ std::optional<SurfacePoint> SeamlessParametrization::lift(int patch, const Eigen
 std::vector<double> SeamlessParametrization::reoptimize(std::vector<PlaneMetric> plane_metric,
                                                         const DistortionSettings& settings) {
   problem_.plane_metric = std::move(plane_metric);
-  DistortionResult solved = minimize_distortion(problem_, x_, settings);
+  if (!solver_) solver_ = std::make_unique<DistortionSolver>(problem_);
+  DistortionResult solved = solver_->minimize(problem_, x_, settings);
   x_ = std::move(solved.x);
   return solved.energy;
 }

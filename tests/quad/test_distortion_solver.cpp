@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -274,4 +275,33 @@ TEST_CASE("minimize_distortion: refuses an inverted start", "[quad][solver]") {
   REQUIRE(count_inverted(p, {{-1, 0}}) == 1);
   REQUIRE_THROWS_AS(minimize_distortion(p, {{-1, 0}}), std::invalid_argument);
   REQUIRE(std::isinf(distortion_energy(p, {{-1, 0}})));
+}
+
+TEST_CASE("DistortionSolver: one solver for many problems of one shape", "[quad][solver]") {
+  // The flat grid under a plane metric that changes from call to call (as
+  // an inter-surface map's rounds change theirs): each call must give what
+  // a fresh minimize_distortion gives, although the solver keeps its
+  // sparsity and factorization analysis from the first.
+  FlatGrid g = flat_grid([](const Eigen::Vector2d& p) { return p; });
+  DistortionSolver solver(g.problem);
+  DistortionSettings settings;
+  settings.max_iterations = 3;
+  std::vector<Eigen::Vector2d> x = g.start;
+  for (auto& p : x) p += 0.3 * Eigen::Vector2d(std::sin(p.y()), std::cos(p.x()) - 1) * std::sin(p.x() / 8 * M_PI);
+  for (int call = 0; call < 4; ++call) {
+    const double shear = 0.1 * call;
+    g.problem.plane_metric.assign(g.problem.rest.size(), PlaneMetric{(Eigen::Matrix2d() << 1, shear, 0, 1).finished()});
+    const DistortionResult fresh = minimize_distortion(g.problem, x, settings);
+    const DistortionResult reused = solver.minimize(g.problem, x, settings);
+    REQUIRE(reused.energy == fresh.energy);
+    REQUIRE(reused.x == fresh.x);
+    REQUIRE(reused.energy.back() < reused.energy.front());
+    x = reused.x;
+  }
+  // A problem whose triangles use other variables is refused.
+  DistortionProblem other = g.problem;
+  auto free_corner = std::find_if(other.corners.begin(), other.corners.end(), [](const auto& c) { return c[0].variable >= 0; });
+  REQUIRE(free_corner != other.corners.end());
+  (*free_corner)[0].variable = ((*free_corner)[0].variable + 1) % other.num_variables;
+  REQUIRE_THROWS_AS(solver.minimize(other, x, settings), std::invalid_argument);
 }

@@ -28,6 +28,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <functional>
+#include <memory>
 #include <vector>
 
 namespace quad {
@@ -100,5 +101,26 @@ int count_inverted(const DistortionProblem& problem, const std::vector<Eigen::Ve
 /// @throw std::invalid_argument if `start` inverts a triangle or has the wrong size.
 DistortionResult minimize_distortion(const DistortionProblem& problem, std::vector<Eigen::Vector2d> start,
                                      const DistortionSettings& settings = {});
+
+/// minimize_distortion for problems of one shape again and again (the same
+/// triangles on the same variables; rest shapes, plane metrics and weights
+/// may change), as an inter-surface map's rounds of one step each need:
+/// the sparsity of the Hessian, where each triangle's entries go in it and
+/// its analysis for the sparse Cholesky factorization are made once.
+class DistortionSolver {
+public:
+  explicit DistortionSolver(const DistortionProblem& shape);
+  ~DistortionSolver();
+  DistortionSolver(DistortionSolver&&) noexcept;
+  DistortionSolver& operator=(DistortionSolver&&) noexcept;
+  /// @throw std::invalid_argument as minimize_distortion, or if `problem`'s
+  /// triangles use other variables than those of the shape given.
+  DistortionResult minimize(const DistortionProblem& problem, std::vector<Eigen::Vector2d> start,
+                            const DistortionSettings& settings = {});
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace quad

@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -132,6 +133,8 @@ private:
   const PatchMesh* patch_mesh_;
   std::vector<PolygonPatch> patches_;
   DistortionProblem problem_;
+  /// Made with the first optimization, kept for reoptimize's.
+  std::unique_ptr<DistortionSolver> solver_;
   std::vector<Eigen::Vector2d> x_;
   std::vector<double> energy_;
   int uniform_weight_patches_ = 0;
