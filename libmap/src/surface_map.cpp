@@ -686,11 +686,10 @@ private:
   }
 };
 
-/// Newton's method on the flat star from x = 0 (a Hessian by differences of
+/// Newton's method on the flat star from x (a Hessian by differences of
 /// the gradient, a gradient step where it is not positive definite), each
 /// step at most `spacing` long and backtracked until the energy falls.
-Eigen::Vector2d minimize_flat_star(const FlatStar& star, double spacing) {
-  Eigen::Vector2d x = Eigen::Vector2d::Zero();
+Eigen::Vector2d minimize_flat_star(const FlatStar& star, double spacing, Eigen::Vector2d x) {
   double e = star.energy(x);
   const double eps = 1e-5 * spacing;
   for (int iteration = 0; iteration < 10; ++iteration) {
@@ -756,10 +755,14 @@ double chord_energy(const Eigen::Matrix2d& source_inverse, const std::array<Eige
 }
 
 /// The nearest positive semi-definite matrix (negative eigenvalues set to 0);
-/// fixed sizes for the common cases, which are many times faster.
+/// fixed sizes for the common cases, which are many times faster. Most
+/// triangles' Hessians are positive definite already, which a Cholesky
+/// factorization tells at a fraction of an eigen-decomposition's cost.
 template <int N>
 Eigen::MatrixXd projected(const Eigen::MatrixXd& h) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> eigen(h);
+  const Eigen::Matrix<double, N, N> fixed = h;
+  if (fixed.llt().info() == Eigen::Success) return h;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> eigen(fixed);
   return eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() * eigen.eigenvectors().transpose();
 }
 Eigen::MatrixXd positive_semidefinite(const Eigen::MatrixXd& h) {
@@ -1079,18 +1082,30 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
         spacing += c.qa.norm() + c.qb.norm();
       }
       spacing /= 2.0 * corners.size();
-      // A star that folds even in its own plane is left as it is; otherwise
-      // the energy measured on the surface decides, since the plane may fold
-      // what the surface does not (or the reverse).
-      if (!(spacing > 0) || std::isinf(flat.energy(Eigen::Vector2d::Zero()))) continue;
-      const Eigen::Vector2d x = minimize_flat_star(flat, spacing);
+      // The plane may fold what the surface does not (or the reverse), so
+      // the energy measured on the surface decides. A star that folds in its
+      // own plane has its image outside its neighbours' (pulled over a ridge
+      // or a tip of the target, where the flip test still passes): its
+      // minimum is sought from their centroid, and the star is left as it
+      // is if that folds too.
+      if (!(spacing > 0)) continue;
+      Eigen::Vector2d from = Eigen::Vector2d::Zero();
+      if (std::isinf(flat.energy(from))) {
+        // Each neighbour is an a once and a b once, but at a boundary.
+        for (const Corner& c : corners) from += Eigen::Vector2d((c.qa + c.qb).dot(t1), (c.qa + c.qb).dot(t2));
+        from /= 2.0 * corners.size();
+        if (std::isinf(flat.energy(from))) continue;
+      }
+      const Eigen::Vector2d x = minimize_flat_star(flat, spacing, from);
       if (!(x.norm() > 1e-6 * spacing)) continue;
       // Each vertex's minimum with its neighbours held undershoots the
-      // minimum of all together; going past it first (over-relaxation)
-      // needed a third fewer sweeps on cat/horse (docs/BENCHMARKS.md).
+      // minimum of all together; going past it first (over-relaxation,
+      // beyond Newton's own way from its start) needed a third fewer sweeps
+      // on cat/horse (docs/BENCHMARKS.md).
       bool moved = false;
       for (double scale : {1.7, 1.0, 0.5, 0.25}) {
-        map.image[v] = on_target.locate(p + scale * (x[0] * t1 + x[1] * t2));
+        const Eigen::Vector2d to = from + scale * (x - from);
+        map.image[v] = on_target.locate(p + to[0] * t1 + to[1] * t2);
         const Energy now = star(v);
         if (now.energy < before.energy && now.worst_ratio <= std::max(before.worst_ratio, worst_allowed)) {
           moved = true;
@@ -1282,8 +1297,8 @@ ChartMap map_through_charts(const MappedMesh& a_side, const MappedMesh& b_side, 
   // stayed behind to the end of A's rounds in the benchmarks, and was
   // dropped in the end but once (ellipsoid -> dumbbell: B's rounds brought
   // 6 flipped triangles to 0, and the Tutte charts' map relaxes as well
-  // there; docs/BENCHMARKS.md): it is not finished, a third to a half of
-  // the optimization's time saved.
+  // there; docs/BENCHMARKS.md): it is not finished (on bumpy -> dumbbell
+  // the optimization then takes 6 s instead of 25).
   auto behind = [&](const std::vector<Chart::Location>& located) {
     m.a_in_b = located;
     lift();

@@ -226,6 +226,9 @@ int count_inverted(const DistortionProblem& problem, const std::vector<Eigen::Ve
 
 struct DistortionSolver::Impl {
   explicit Impl(const DistortionProblem& shape) : num_variables(shape.num_variables) {
+    if (shape.rest.size() != shape.corners.size())
+      throw std::invalid_argument("distortion solver: " + std::to_string(shape.corners.size()) + " corner triples for " +
+                                  std::to_string(shape.rest.size()) + " triangles");
     const size_t num_triangles = shape.corners.size();
     corner_variables.resize(num_triangles);
     // Triangles without energy (slivers) have no entries: with them the
@@ -286,7 +289,8 @@ struct DistortionSolver::Impl {
 
 DistortionResult DistortionSolver::Impl::minimize(const DistortionProblem& problem, std::vector<Eigen::Vector2d> start,
                                                   const DistortionSettings& settings) {
-  bool same_shape = problem.num_variables == num_variables && problem.corners.size() == corner_variables.size();
+  bool same_shape = problem.num_variables == num_variables && problem.corners.size() == corner_variables.size() &&
+                    problem.rest.size() == problem.corners.size();
   for (size_t t = 0; same_shape && t < problem.corners.size(); ++t)
     for (int a = 0; a < 3; ++a) same_shape = same_shape && problem.corners[t][a].variable == corner_variables[t][a];
   if (!same_shape)

@@ -209,8 +209,9 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
     energy_ = {distortion_energy(problem_, x_, settings.solver)};
     return;
   }
-  solver_ = std::make_unique<DistortionSolver>(problem_);
-  DistortionResult solved = solver_->minimize(problem_, x_, settings.solver);
+  // No solver kept here: quad meshing would hold its factorization through
+  // the extraction; reoptimize makes one.
+  DistortionResult solved = minimize_distortion(problem_, x_, settings.solver);
   x_ = std::move(solved.x);
   energy_ = std::move(solved.energy);
   optimized_ = true;

@@ -97,8 +97,10 @@ struct VertexMapRelaxSettings {
   /// Rounds of sweeps (until a sweep gains less than the tolerance, at most
   /// max_sweeps in all) each followed by up to `newton_steps` projected-Newton
   /// steps on all images together; the rounds end when one gains less than
-  /// the tolerance. newton_steps 0: sweeps only.
-  int max_rounds = 8;
+  /// the tolerance. newton_steps 0: sweeps only. Four rounds gave cat/horse
+  /// and the rabbits the figures of eight within 0.004 in three quarters of
+  /// the time (docs/BENCHMARKS.md).
+  int max_rounds = 4;
   int newton_steps = 10;
 };
 

@@ -103,18 +103,20 @@ DistortionResult minimize_distortion(const DistortionProblem& problem, std::vect
                                      const DistortionSettings& settings = {});
 
 /// minimize_distortion for problems of one shape again and again (the same
-/// triangles on the same variables; rest shapes, plane metrics and weights
-/// may change), as an inter-surface map's rounds of one step each need:
-/// the sparsity of the Hessian, where each triangle's entries go in it and
-/// its analysis for the sparse Cholesky factorization are made once.
+/// triangles on the same variables, the same slivers without energy; plane
+/// metrics may change), as an inter-surface map's rounds of one step each
+/// need: the sparsity of the Hessian, where each triangle's entries go in
+/// it and its analysis for the sparse Cholesky factorization are made once.
 class DistortionSolver {
 public:
+  /// @throw std::invalid_argument if `shape` has not one corner triple per rest triangle.
   explicit DistortionSolver(const DistortionProblem& shape);
   ~DistortionSolver();
-  DistortionSolver(DistortionSolver&&) noexcept;
+  DistortionSolver(DistortionSolver&&) noexcept;  ///< the moved-from solver may only be destroyed or assigned
   DistortionSolver& operator=(DistortionSolver&&) noexcept;
   /// @throw std::invalid_argument as minimize_distortion, or if `problem`'s
-  /// triangles use other variables than those of the shape given.
+  /// triangles use other variables than those of the shape given, or a
+  /// triangle has energy in one and none in the other (rest_shapes' slivers).
   DistortionResult minimize(const DistortionProblem& problem, std::vector<Eigen::Vector2d> start,
                             const DistortionSettings& settings = {});
 

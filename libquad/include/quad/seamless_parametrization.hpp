@@ -133,7 +133,7 @@ private:
   const PatchMesh* patch_mesh_;
   std::vector<PolygonPatch> patches_;
   DistortionProblem problem_;
-  /// Made with the first optimization, kept for reoptimize's.
+  /// Made by the first reoptimize, kept for the others.
   std::unique_ptr<DistortionSolver> solver_;
   std::vector<Eigen::Vector2d> x_;
   std::vector<double> energy_;
