@@ -231,15 +231,16 @@ struct DistortionSolver::Impl {
                                   std::to_string(shape.rest.size()) + " triangles");
     const size_t num_triangles = shape.corners.size();
     corner_variables.resize(num_triangles);
-    // Triangles without energy (slivers) have no entries: with them the
-    // factorization filled in more (the refinements by paths have many).
+    // Triangles without energy (slivers, which the refinements by paths
+    // have many of) have no entries: with them the factorization was slower
+    // (the dumbbell's icosahedron layout: 38.5 against 34 s).
     const std::vector<RestShape> shapes = rest_shapes(shape);
     weighted.resize(num_triangles);
     std::vector<Eigen::Triplet<double>> pattern_entries;
-    for (size_t t = 0; t < num_triangles; ++t)
+    for (size_t t = 0; t < num_triangles; ++t) {
+      weighted[t] = shapes[t].weight != 0;
       for (int a = 0; a < 3; ++a) {
         corner_variables[t][a] = shape.corners[t][a].variable;
-        weighted[t] = shapes[t].weight != 0;
         for (int b = 0; b < 3; ++b)
           if (weighted[t] && shape.corners[t][a].variable >= 0 && shape.corners[t][b].variable >= 0)
             for (int r = 0; r < 2; ++r)
@@ -247,6 +248,7 @@ struct DistortionSolver::Impl {
                 pattern_entries.emplace_back(2 * shape.corners[t][a].variable + r, 2 * shape.corners[t][b].variable + c,
                                              0.0);
       }
+    }
     // Variables that no triangle touches still need a pivot.
     for (int i = 0; i < 2 * num_variables; ++i) pattern_entries.emplace_back(i, i, 0.0);
     pattern.resize(2 * num_variables, 2 * num_variables);
@@ -406,7 +408,6 @@ DistortionResult DistortionSolver::Impl::minimize(const DistortionProblem& probl
   }
   return result;
 }
-
 
 DistortionSolver::DistortionSolver(const DistortionProblem& shape) : impl_(std::make_unique<Impl>(shape)) {}
 DistortionSolver::~DistortionSolver() = default;
