@@ -292,6 +292,7 @@ Json crossparam_report(const map::CrossParameterization& m, const MappedModel& a
                   {{"energy_start", m.energy_start},
                    {"energy_final", m.energy_final},
                    {"rounds", m.rounds},
+                   {"stopped", m.optimization_stopped},
                    {"kept", m.optimized ? "optimized" : "tutte"}}},
                  {"untangling", {{"flipped_before", m.flipped_before_untangling}, {"moves", m.untangling_moves}}},
                  {"relaxation",

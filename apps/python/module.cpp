@@ -512,6 +512,7 @@ nb::tuple crossparam_call(const Mesh& layout, const Mesh& layout_b, const Mesh& 
   optimization["energy_start"] = m->energy_start;
   optimization["energy_final"] = m->energy_final;
   optimization["rounds"] = m->rounds;
+  optimization["stopped"] = m->optimization_stopped;
   optimization["kept"] = m->optimized ? "optimized" : "tutte";
   figures["optimization"] = optimization;
   nb::dict untangling;

@@ -1313,6 +1313,7 @@ ChartMap map_through_charts(const MappedMesh& a_side, const MappedMesh& b_side, 
     if (a_rounds.behind || behind(a_rounds.located)) {
       say("map: after A's chart " + std::to_string(flipped(result)) + " flipped triangles, more than the " +
           std::to_string(flipped_to_beat) + " to beat; not optimized further");
+      result.optimization_stopped = true;
       return m;
     }
     // A's chart sees B's metric at its own triangles only, while the map
@@ -1374,6 +1375,7 @@ CrossParameterization cross_parameterize(const embed::PathNetwork& a, const embe
       kept.map.energy_start = optimized.map.energy_start;
       kept.map.energy_final = optimized.map.energy_final;
       kept.map.rounds = optimized.map.rounds;
+      kept.map.optimization_stopped = optimized.map.optimization_stopped;
     }
     kept.map.optimized = better;
   }

@@ -220,8 +220,10 @@ TEST_CASE("cross_parameterize: a sphere onto a bumpy sphere, optimized and overl
   REQUIRE(m.energy_final <= m.energy_start);
   REQUIRE(m.rounds >= 1);
   REQUIRE(m.energy_final < m.energy_start);
-  // The optimized map is the one kept (and overlaid) here.
+  // The optimized map is the one kept (and overlaid) here, so it did not
+  // stop behind the Tutte charts' map.
   REQUIRE(m.optimized);
+  REQUIRE(!m.optimization_stopped);
   // Its vertex maps relaxed, they still tile the other surface once.
   for (const auto* r : {&m.relaxation_a_to_b, &m.relaxation_b_to_a}) {
     REQUIRE(r->moves > 0);

@@ -28,7 +28,7 @@ def test_matches_the_report_of_the_command_line(tmp_path, pair):
         for key, value in report[side].items():
             assert pair.report[side][key] == pytest.approx(value, rel=1e-9), (side, key)
     for key, value in report["optimization"].items():
-        assert pair.optimization[key] == (value if isinstance(value, str) else pytest.approx(value, rel=1e-9)), key
+        assert pair.optimization[key] == (value if isinstance(value, (str, bool)) else pytest.approx(value, rel=1e-9)), key
     assert pair.report["untangling"] == report["untangling"]
     for side in ("a_to_b", "b_to_a"):
         for key, value in report["relaxation"][side].items():

@@ -149,6 +149,10 @@ struct CrossParameterization {
   /// Whether the optimized map was kept; else the Tutte charts' map had
   /// fewer flipped triangles (the energies are still the optimization's).
   bool optimized = false;
+  /// Whether the optimization stopped early, its map flipping more
+  /// triangles than the Tutte charts' (checked every 10 rounds of A's chart
+  /// and after them); `rounds` then counts the rounds made.
+  bool optimization_stopped = false;
   /// The vertex maps can flip triangles although both charts are injective:
   /// the charts bend inside a triangle that a path crosses, so its corners'
   /// images can come out in reverse order. At the end the vertex maps are
