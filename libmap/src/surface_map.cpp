@@ -1007,21 +1007,20 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
     image_area += t.image_area;
   }
   const double scale_squared = source_area > 0 && image_area > 0 ? image_area / source_area : 1.0;
-  using Energy = MeasuredEnergy;
-  auto measure = [&](int f, Energy& e) {
+  auto measure = [&](int f, MeasuredEnergy& e) {
     return add_measured(source, map, target, f, settings.area_weight, scale_squared, e);
   };
   auto star = [&](int v) {
-    Energy e;
+    MeasuredEnergy e;
     for (int f : stars.faces_at[v]) measure(f, e);
     return e;
   };
   // Per source area, and the largest conformal ratio.
   auto total_energy = [&] {
-    Energy total;
+    MeasuredEnergy total;
     double area = 0;
     for (int f = 0; f < source.num_faces(); ++f) {
-      Energy e;
+      MeasuredEnergy e;
       const double triangle_area = measure(f, e);
       if (std::isinf(e.energy)) continue;  // unmapped, or flipped: the untangling's
       total.energy += e.energy;
@@ -1031,7 +1030,7 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
     if (area > 0) total.energy /= area;
     return total;
   };
-  const Energy start_energy = total_energy();
+  const MeasuredEnergy start_energy = total_energy();
   const double worst_allowed = std::min(settings.conformal_allowance, start_energy.worst_ratio);
   VertexMapRelaxation result;
   result.energy_before = result.energy_after = start_energy.energy;
@@ -1043,7 +1042,7 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
     int sweep_moves = 0;
     for (int v = 0; v < n; ++v) {
       if (stars.fixed[v] || map.image[v].face < 0 || stars.faces_at[v].empty()) continue;
-      const Energy before = star(v);
+      const MeasuredEnergy before = star(v);
       if (std::isinf(before.energy)) continue;
       const SurfacePoint start = map.image[v];
       const Eigen::Vector3d p = position(target, start);
@@ -1106,7 +1105,7 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
       for (double scale : {1.7, 1.0, 0.5, 0.25}) {
         const Eigen::Vector2d to = from + scale * (x - from);
         map.image[v] = on_target.locate(p + to[0] * t1 + to[1] * t2);
-        const Energy now = star(v);
+        const MeasuredEnergy now = star(v);
         if (now.energy < before.energy && now.worst_ratio <= std::max(before.worst_ratio, worst_allowed)) {
           moved = true;
           break;
@@ -1121,7 +1120,7 @@ VertexMapRelaxation relax_vertex_map(const embed::RefinableMesh& source, VertexM
   // mapped (the moves of either never flip a triangle, so this holds).
   std::vector<char> counted(source.num_faces(), 0), free(n, 0);
   for (int f = 0; f < source.num_faces(); ++f) {
-    Energy e;
+    MeasuredEnergy e;
     measure(f, e);
     counted[f] = !std::isinf(e.energy);
   }
