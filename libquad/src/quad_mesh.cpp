@@ -70,8 +70,11 @@ std::vector<PatchSides> patch_sides(const embed::LayoutMesh& layout, const detai
 
 /// The quad mesh of a quad layout with its corners and the quads along each
 /// of its chains (fills all of `result` but the layout's split figures).
+/// Its nodes below `num_input_vertices` are the input layout's vertices;
+/// the others were made by the split.
 void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::array<int, 4>>& face_corners,
-                      const std::vector<int>& chain_count, const QuadMeshOptions& options, QuadMeshResult& result);
+                      const std::vector<int>& chain_count, int num_input_vertices, const QuadMeshOptions& options,
+                      QuadMeshResult& result);
 
 }  // namespace
 
@@ -152,7 +155,7 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
   if (!mixed) {
     std::vector<int> chain_count(num_c);
     for (int c = 0; c < num_c; ++c) chain_count[c] = counts[ids.whole(c)];
-    mesh_quad_layout(network, quad_corners, chain_count, options, result);
+    mesh_quad_layout(network, quad_corners, chain_count, static_cast<int>(layout.n_vertices()), options, result);
     result.layout.patch_face.resize(num_f);
     std::iota(result.layout.patch_face.begin(), result.layout.patch_face.end(), 0);
     result.layout.face_centres.assign(num_f, -1);
@@ -175,7 +178,8 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
   std::vector<int> chain_count(refined_sides.halfedges.size());
   for (size_t c = 0; c < chain_count.size(); ++c)
     chain_count[c] = counts[refined.edge_piece[refined.layout->edge_handle(refined_sides.halfedges[c][0]).idx()]];
-  mesh_quad_layout(refined.network, refined.corners, chain_count, options, result);
+  mesh_quad_layout(refined.network, refined.corners, chain_count, static_cast<int>(layout.n_vertices()), options,
+                   result);
   QuadLayout& ql = result.layout;
   ql.patch_face = refined.input_face;
   ql.split_faces = static_cast<int>(std::count(split_face.begin(), split_face.end(), 1));
@@ -188,7 +192,8 @@ QuadMeshResult make_quad_mesh(const embed::PathNetwork& network, const QuadMeshO
 namespace {
 
 void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::array<int, 4>>& face_corners,
-                      const std::vector<int>& chain_count, const QuadMeshOptions& options, QuadMeshResult& result) {
+                      const std::vector<int>& chain_count, int num_input_vertices, const QuadMeshOptions& options,
+                      QuadMeshResult& result) {
   const auto& layout = network.layout_mesh();
   const int num_v = static_cast<int>(layout.n_vertices());
   const int num_f = static_cast<int>(layout.n_faces());
@@ -355,15 +360,17 @@ void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::
   const SurfaceProjection projection(surface.mesh, in_surface);
   assign_surface_normals(qm, projection);
   if (options.relax) {
-    std::vector<char> pinned(qm.points.size(), 0);
-    for (int p : qm.node_points)
-      if (p >= 0) pinned[p] = 1;
+    // Only the input layout's vertices are landmarks; the split's points
+    // and centres move like any other.
+    std::vector<Hold> hold(qm.points.size(), Hold::Free);
+    for (int v = 0; v < num_input_vertices; ++v)
+      if (qm.node_points[v] >= 0) hold[qm.node_points[v]] = Hold::Anchored;
     std::map<std::pair<int, int>, int> edge_uses;
     for (const auto& q : qm.quads)
       for (int k = 0; k < 4; ++k) ++edge_uses[std::minmax(q[k], q[(k + 1) % 4])];
     for (const auto& [edge, uses] : edge_uses)
-      if (uses == 1) pinned[edge.first] = pinned[edge.second] = 1;
-    result.relaxation = relax_quads(qm, projection, pinned);
+      if (uses == 1) hold[edge.first] = hold[edge.second] = Hold::Pinned;
+    result.relaxation = relax_quads(qm, projection, hold);
   }
 }
 

@@ -72,7 +72,7 @@ void assign_surface_normals(QuadMesh& mesh, const SurfaceProjection& surface) {
   for (size_t v = 0; v < mesh.points.size(); ++v) mesh.point_normals[v] = surface.project(mesh.points[v]).second;
 }
 
-RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, const std::vector<char>& pinned,
+RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, const std::vector<Hold>& hold,
                              const RelaxationOptions& options) {
   RelaxationResult result;
   const int num_points = static_cast<int>(mesh.points.size());
@@ -84,6 +84,15 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
       neighbours[mesh.quads[q][k]].insert(mesh.quads[q][(k + 1) % 4]);
       neighbours[mesh.quads[q][k]].insert(mesh.quads[q][(k + 3) % 4]);
     }
+  // An anchored point's reach, and the unit its shift is reported in: its
+  // mean edge length at the start.
+  std::vector<double> edge(num_points, 0.0);
+  for (int v = 0; v < num_points; ++v) {
+    if (hold[v] != Hold::Anchored || neighbours[v].empty()) continue;
+    for (int w : neighbours[v]) edge[v] += (mesh.points[w] - mesh.points[v]).norm();
+    edge[v] /= static_cast<double>(neighbours[v].size());
+  }
+  const std::vector<Eigen::Vector3d> start = mesh.points;
   std::vector<double> quality = scaled_jacobians(mesh);
   auto count_inverted = [&] { return static_cast<int>(std::count_if(quality.begin(), quality.end(), [](double j) { return j <= 0; })); };
   result.inverted_before = count_inverted();
@@ -103,7 +112,7 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
     }
     int moves = 0;
     for (int v = 0; v < num_points; ++v) {
-      if (!active[v] || pinned[v]) continue;
+      if (!active[v] || hold[v] == Hold::Pinned || (hold[v] == Hold::Anchored && !(options.anchor_reach * edge[v] > 0))) continue;
       Eigen::Vector3d mean = Eigen::Vector3d::Zero();
       double spacing = 0;
       for (int w : neighbours[v]) {
@@ -147,7 +156,9 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
       for (const auto& c : candidates) {
         int inverted_after = 0;
         const double pen = penalty_at(c, &inverted_after);
-        if (pen < best_penalty && inverted_after <= inverted_before) {
+        const bool within =
+            hold[v] != Hold::Anchored || (mesh.points[v] - start[v]).norm() <= options.anchor_reach * edge[v];
+        if (within && pen < best_penalty && inverted_after <= inverted_before) {
           best_penalty = pen;
           best = c;
         }
@@ -164,6 +175,9 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
     result.moves += moves;
     if (moves == 0) break;
   }
+  for (int v = 0; v < num_points; ++v)
+    if (hold[v] == Hold::Anchored && edge[v] > 0)
+      result.max_anchor_shift = std::max(result.max_anchor_shift, (mesh.points[v] - start[v]).norm() / edge[v]);
   result.inverted_after = count_inverted();
   result.min_scaled_jacobian_after = quality.empty() ? 0 : *std::min_element(quality.begin(), quality.end());
   return result;

@@ -205,11 +205,15 @@ TEST_CASE("quadmesh: usage errors exit with 1", "[apps]") {
 TEST_CASE("quadmesh: inverted quads of a reversed layout are blamed on the orientation, first ones named", "[apps]") {
   // The cube layout on a sphere, reversed: it then faces against the
   // sphere everywhere (the fish takes a minute to smooth its mirrored paths).
+  // Some of its quads invert (59 of 848 on a 5120-face sphere); the
+  // relaxation, the corners free to move, unfolds them all (min scaled
+  // Jacobian 0.04 there), so it is left out.
   TempDir dir;
   const std::string out = dir.file("out");
   const std::string sphere = write_obj(dir.file("sphere.obj"), shapes::icosphere(8));
   const std::string cube = write_obj(dir.file("cube.obj"), shapes::cube_layout());
-  const auto r = run("--layout " + cube + " " + sphere + " --flip-layout --edge-length 0.2 --out " + out, dir);
+  const auto r =
+      run("--layout " + cube + " " + sphere + " --flip-layout --edge-length 0.2 --no-relax --out " + out, dir);
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   const auto report = read_report(out);

@@ -57,6 +57,9 @@ struct RelaxationResult {
   int moves = 0;                ///< accepted vertex moves, over all rounds
   int inverted_before = 0, inverted_after = 0;
   double min_scaled_jacobian_before = 0, min_scaled_jacobian_after = 0;
+  /// The farthest a layout vertex's point moved off its landmark, in its
+  /// mean edge length there (RelaxationOptions::anchor_reach bounds it).
+  double max_anchor_shift = 0;
 };
 
 /// A conforming quad mesh and how it relates to the layout.

@@ -23,6 +23,12 @@ struct RelaxationOptions {
   /// Corners with a scaled Jacobian below this are penalized (squared shortfall).
   double target_quality = 0.8;
   int rings = 2;
+  /// How far an anchored point (relax_quads) may move from where it started,
+  /// in its mean edge length there; 0: it stays. A landmark the layout's
+  /// edges meet at far from 360/valence degrees folds its quads however
+  /// the others move; within one edge of it, the inverted quads on the
+  /// shared data's layouts went 48 -> 9 (docs/BENCHMARKS.md).
+  double anchor_reach = 1.0;
 };
 
 /// The surface made of `mesh`'s faces whose entry in `face_in_surface` is
@@ -48,9 +54,15 @@ private:
 /// smooth one).
 void assign_surface_normals(QuadMesh& mesh, const SurfaceProjection& surface);
 
-/// Relaxes `mesh` on `surface`. Points marked in `pinned` (layout nodes,
-/// the boundary of a disk layout) do not move.
-RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, const std::vector<char>& pinned,
+/// How a point of the mesh may move in relax_quads.
+enum class Hold : char {
+  Free,
+  Anchored,  ///< within RelaxationOptions::anchor_reach of where it started (a layout vertex)
+  Pinned,    ///< not at all (the boundary of a disk layout)
+};
+
+/// Relaxes `mesh` on `surface`, each point as `hold` says.
+RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, const std::vector<Hold>& hold,
                              const RelaxationOptions& options = {});
 
 }  // namespace quad

@@ -1,0 +1,114 @@
+// libquad: the final relaxation of a quad mesh on its target, on a flat
+// grid where the answer is known: a point pushed across its neighbours folds
+// the quads round it, and the grid position unfolds them.
+#include "embed/polygon_soup.hpp"
+#include "embed/refinable_mesh.hpp"
+#include "quad/quad_relaxation.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+
+namespace {
+
+constexpr int kCells = 4;  // quads per side of the unit square
+constexpr double kSpacing = 1.0 / kCells;
+
+int grid_index(int i, int j) { return j * (kCells + 1) + i; }
+
+/// The unit square in the plane z = 0, two triangles per cell of a finer grid.
+embed::RefinableMesh flat_square() {
+  constexpr int n = 2 * kCells;
+  embed::PolygonSoup soup;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) soup.points.emplace_back(double(i) / n, double(j) / n, 0.0);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int a = j * (n + 1) + i, b = a + 1, c = a + n + 2, d = a + n + 1;
+      soup.faces.push_back({a, b, c});
+      soup.faces.push_back({a, c, d});
+    }
+  return embed::RefinableMesh(soup);
+}
+
+/// The 4 x 4 quad grid on the square, its centre point moved to (x, y).
+quad::QuadMesh grid_with_centre_at(double x, double y) {
+  quad::QuadMesh mesh;
+  for (int j = 0; j <= kCells; ++j)
+    for (int i = 0; i <= kCells; ++i) {
+      mesh.points.emplace_back(i * kSpacing, j * kSpacing, 0.0);
+      mesh.point_normals.emplace_back(0.0, 0.0, 1.0);
+    }
+  mesh.points[grid_index(2, 2)] = Eigen::Vector3d(x, y, 0.0);
+  for (int j = 0; j < kCells; ++j)
+    for (int i = 0; i < kCells; ++i) {
+      mesh.quads.push_back({grid_index(i, j), grid_index(i + 1, j), grid_index(i + 1, j + 1), grid_index(i, j + 1)});
+      mesh.quad_patch.push_back(0);
+    }
+  return mesh;
+}
+
+int inverted(const quad::QuadMesh& mesh) {
+  const std::vector<double> j = quad::scaled_jacobians(mesh);
+  return static_cast<int>(std::count_if(j.begin(), j.end(), [](double s) { return s <= 0; }));
+}
+
+}  // namespace
+
+TEST_CASE("relax_quads: a layout vertex moves within its reach, a pinned point not at all", "[quad]") {
+  const embed::RefinableMesh square = flat_square();
+  const quad::SurfaceProjection surface(square, std::vector<char>(square.num_faces(), 1));
+  // The centre, at (0.5, 0.5) on the grid, pushed past its upper right
+  // neighbour's diagonal: the quads round it fold.
+  const Eigen::Vector3d pushed(0.5 + 1.2 * kSpacing, 0.5 + 0.3 * kSpacing, 0.0);
+  const quad::QuadMesh folded = grid_with_centre_at(pushed.x(), pushed.y());
+  REQUIRE(inverted(folded) > 0);
+  const int centre = grid_index(2, 2);
+  // Every other point is pinned, so only the centre can mend it.
+  std::vector<quad::Hold> hold(folded.points.size(), quad::Hold::Pinned);
+
+  SECTION("free, it unfolds the quads") {
+    quad::QuadMesh mesh = folded;
+    hold[centre] = quad::Hold::Free;
+    const quad::RelaxationResult r = quad::relax_quads(mesh, surface, hold);
+    REQUIRE(r.inverted_before == inverted(folded));
+    REQUIRE(inverted(mesh) == 0);
+    REQUIRE(r.inverted_after == 0);
+    REQUIRE(r.max_anchor_shift == 0);  // nothing anchored
+    for (size_t v = 0; v < mesh.points.size(); ++v)
+      if (static_cast<int>(v) != centre) REQUIRE(mesh.points[v] == folded.points[v]);
+  }
+  SECTION("anchored, it stays within its reach of where it started, and reports its shift") {
+    // Its mean edge at the start, from the four neighbours.
+    double edge = 0;
+    for (int n : {grid_index(1, 2), grid_index(3, 2), grid_index(2, 1), grid_index(2, 3)})
+      edge += (folded.points[n] - pushed).norm() / 4;
+    hold[centre] = quad::Hold::Anchored;
+    for (double reach : {0.25, 1.0}) {
+      INFO("reach " << reach);
+      quad::QuadMesh mesh = folded;
+      quad::RelaxationOptions options;
+      options.anchor_reach = reach;
+      const quad::RelaxationResult r = quad::relax_quads(mesh, surface, hold, options);
+      const double shift = (mesh.points[centre] - pushed).norm();
+      REQUIRE(shift <= reach * edge * (1 + 1e-12));
+      REQUIRE(r.max_anchor_shift == Approx(shift / edge));
+      REQUIRE(mesh.points[centre].z() == Approx(0).margin(1e-12));  // still on the square
+      REQUIRE(inverted(mesh) <= inverted(folded));
+    }
+    // A full edge of reach is enough here to get back inside the neighbours.
+    quad::QuadMesh mesh = folded;
+    quad::relax_quads(mesh, surface, hold);
+    REQUIRE(inverted(mesh) == 0);
+  }
+  SECTION("with no reach, an anchored point stays where it is") {
+    quad::QuadMesh mesh = folded;
+    hold[centre] = quad::Hold::Anchored;
+    quad::RelaxationOptions options;
+    options.anchor_reach = 0;
+    const quad::RelaxationResult r = quad::relax_quads(mesh, surface, hold, options);
+    REQUIRE(mesh.points == folded.points);
+    REQUIRE(r.moves == 0);
+    REQUIRE(r.inverted_after == r.inverted_before);
+  }
+}
