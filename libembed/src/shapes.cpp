@@ -76,6 +76,27 @@ PolygonSoup tetrahedron_layout() {
   return soup;
 }
 
+PolygonSoup octahedron_layout() {
+  PolygonSoup soup;
+  soup.source = "octahedron_layout()";
+  soup.points = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  // Each face (x, y, z) with x in {0, 1}, y in {2, 3}, z in {4, 5}, turned
+  // so that it faces away from the origin.
+  for (int x : {0, 1})
+    for (int y : {2, 3})
+      for (int z : {4, 5}) {
+        const bool outward = soup.points[x].cross(soup.points[y]).dot(soup.points[z]) > 0;
+        soup.faces.push_back(outward ? std::vector<int>{x, y, z} : std::vector<int>{x, z, y});
+      }
+  return soup;
+}
+
+PolygonSoup icosahedron_layout() {
+  PolygonSoup soup = icosphere(1);
+  soup.source = "icosahedron_layout()";
+  return soup;
+}
+
 PolygonSoup grid_disk(int nx, int ny) {
   PolygonSoup soup;
   soup.source = "grid_disk(" + std::to_string(nx) + "x" + std::to_string(ny) + ")";

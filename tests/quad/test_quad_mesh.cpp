@@ -20,6 +20,7 @@
 
 #include <map>
 #include <set>
+#include <tuple>
 
 using namespace embed;
 using namespace embed::testing;
@@ -382,26 +383,32 @@ TEST_CASE("make_quad_mesh: disk layout on a disk mesh is the grid itself", "[qua
   REQUIRE(quality.max_angle_deviation_deg == Approx(0).margin(1e-6));
 }
 
-TEST_CASE("make_quad_mesh: no inverted quads with cube layouts on a sphere, an ellipsoid and a bumpy shape", "[quad]") {
+TEST_CASE("make_quad_mesh: no inverted quads with cube, octahedron and icosahedron layouts on a sphere, an ellipsoid and a bumpy shape", "[quad]") {
   const PolygonSoup sphere = shapes::icosphere(10);
   PolygonSoup ellipsoid = sphere, bumpy = sphere;
   for (auto& p : ellipsoid.points) p = p.cwiseProduct(Eigen::Vector3d(1.7, 1.0, 0.7));
   for (auto& p : bumpy.points) p *= 1 + 0.08 * std::sin(5 * p.x()) * std::sin(4 * p.y() + 0.5) * std::cos(3 * p.z());
-  for (const auto& [name, target] : {std::pair{"sphere", sphere}, {"ellipsoid", ellipsoid}, {"bumpy", bumpy}}) {
-    INFO(name);
-    const Embedded e = embed_greedy_on(target, shapes::cube_layout());
-    quad::QuadMeshOptions options;
-    options.faces = 600;
-    const auto r = quad::make_quad_mesh(e.network, options);
-    REQUIRE(r.layout.split_faces == 0);
-    check_structure(r, e.layout, false);
-    REQUIRE(count_inverted_against_target(r.mesh, e.embedding->mesh()) == 0);
-    const auto quality = quad::measure_quality(r.mesh, 6, e.network.mesh, e.network.face_patch);
-    REQUIRE(quality.flipped_quads == 0);
-    REQUIRE(quality.degenerate_quads == 0);
-    REQUIRE(quality.mean_scaled_jacobian > 0.9);
-    // The parametrization's energy only goes down from the Tutte start.
-    REQUIRE(r.parametrization_energy[1] <= r.parametrization_energy[0]);
+  for (const auto& [layout_name, layout, patches] :
+       {std::tuple{"cube", shapes::cube_layout(), 6}, {"octahedron", shapes::octahedron_layout(), 24},
+        {"icosahedron", shapes::icosahedron_layout(), 60}}) {
+    for (const auto& [name, target] : {std::pair{"sphere", sphere}, {"ellipsoid", ellipsoid}, {"bumpy", bumpy}}) {
+      INFO(layout_name << " on " << name);
+      const Embedded e = embed_greedy_on(target, layout);
+      quad::QuadMeshOptions options;
+      options.faces = 600;
+      const auto r = quad::make_quad_mesh(e.network, options);
+      // A triangle layout has every face split into three quads.
+      REQUIRE(r.layout.split_faces == (patches == 6 ? 0 : patches / 3));
+      REQUIRE(static_cast<int>(r.layout.patches.size()) == patches);
+      check_structure(r, e.layout, false);
+      REQUIRE(count_inverted_against_target(r.mesh, e.embedding->mesh()) == 0);
+      const auto quality = quad::measure_quality(r.mesh, patches, e.network.mesh, e.network.face_patch);
+      REQUIRE(quality.flipped_quads == 0);
+      REQUIRE(quality.degenerate_quads == 0);
+      REQUIRE(quality.mean_scaled_jacobian > 0.9);
+      // The parametrization's energy only goes down from the Tutte start.
+      REQUIRE(r.parametrization_energy[1] <= r.parametrization_energy[0]);
+    }
   }
 }
 

@@ -17,6 +17,12 @@ PolygonSoup cube_layout();
 /// Regular tetrahedron layout, outward triangles.
 PolygonSoup tetrahedron_layout();
 
+/// Regular octahedron layout, vertices at +-x, +-y, +-z, outward triangles.
+PolygonSoup octahedron_layout();
+
+/// Regular icosahedron layout on the unit sphere (icosphere(1)), outward triangles.
+PolygonSoup icosahedron_layout();
+
 /// Flat triangulated grid in the xy-plane, normal +z: vertices (i, j) for
 /// 0 <= i <= nx, 0 <= j <= ny at index j*(nx+1)+i, each cell split by its
 /// diagonal. A disk.
