@@ -2,6 +2,10 @@ include(Catch)
 
 add_library(test_main OBJECT main.cpp)
 target_link_libraries(test_main PUBLIC Catch2::Catch2)
+# Catch2's runner (its whole implementation, from the single header) is not
+# this project's code: unoptimized and not instrumented, it compiles in a
+# fraction of the time (docs/BENCHMARKS.md).
+target_compile_options(test_main PRIVATE -O0 $<$<BOOL:${LE_SANITIZE}>:-fno-sanitize=all>)
 
 get_filename_component(LE_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 
