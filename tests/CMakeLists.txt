@@ -4,8 +4,14 @@ add_library(test_main OBJECT main.cpp)
 target_link_libraries(test_main PUBLIC Catch2::Catch2)
 # Catch2's runner (its whole implementation, from the single header) is not
 # this project's code: unoptimized and not instrumented, it compiles in a
-# fraction of the time (docs/BENCHMARKS.md).
-target_compile_options(test_main PRIVATE -O0 $<$<BOOL:${LE_SANITIZE}>:-fno-sanitize=all>)
+# fraction of the time (Release 19 -> 11 s; sanitizers 50-79 s at -O1,
+# 26 s at -O0, 12 s uninstrumented). Mixing uninstrumented code in is safe
+# with GCC and libstdc++ (no container annotations unless asked for); with
+# libc++ it would want the runner instrumented too.
+target_compile_options(test_main PRIVATE -O0)
+if(LE_SANITIZE)
+  target_compile_options(test_main PRIVATE -fno-sanitize=all)
+endif()
 
 get_filename_component(LE_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 

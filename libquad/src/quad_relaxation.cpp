@@ -9,6 +9,8 @@
 #include <cmath>
 #include <memory>
 #include <set>
+#include <stdexcept>
+#include <string>
 
 namespace quad {
 
@@ -76,6 +78,9 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
                              const RelaxationOptions& options) {
   RelaxationResult result;
   const int num_points = static_cast<int>(mesh.points.size());
+  if (hold.size() != mesh.points.size())
+    throw std::invalid_argument("relax_quads: " + std::to_string(hold.size()) + " holds for " +
+                                std::to_string(num_points) + " points");
   std::vector<std::vector<int>> quads_at(num_points);
   std::vector<std::set<int>> neighbours(num_points);
   for (size_t q = 0; q < mesh.quads.size(); ++q)
@@ -84,13 +89,14 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
       neighbours[mesh.quads[q][k]].insert(mesh.quads[q][(k + 1) % 4]);
       neighbours[mesh.quads[q][k]].insert(mesh.quads[q][(k + 3) % 4]);
     }
-  // An anchored point's reach, and the unit its shift is reported in: its
-  // mean edge length at the start.
-  std::vector<double> edge(num_points, 0.0);
+  // An anchored point's mean edge length at the start: the unit of its
+  // reach and of its reported shift.
+  std::vector<double> mean_edge(num_points, 0.0), reach(num_points, 0.0);
   for (int v = 0; v < num_points; ++v) {
     if (hold[v] != Hold::Anchored || neighbours[v].empty()) continue;
-    for (int w : neighbours[v]) edge[v] += (mesh.points[w] - mesh.points[v]).norm();
-    edge[v] /= static_cast<double>(neighbours[v].size());
+    for (int w : neighbours[v]) mean_edge[v] += (mesh.points[w] - mesh.points[v]).norm();
+    mean_edge[v] /= static_cast<double>(neighbours[v].size());
+    reach[v] = options.anchor_reach * mean_edge[v];
   }
   const std::vector<Eigen::Vector3d> start = mesh.points;
   std::vector<double> quality = scaled_jacobians(mesh);
@@ -112,7 +118,8 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
     }
     int moves = 0;
     for (int v = 0; v < num_points; ++v) {
-      if (!active[v] || hold[v] == Hold::Pinned || (hold[v] == Hold::Anchored && !(options.anchor_reach * edge[v] > 0))) continue;
+      const bool stays = hold[v] == Hold::Pinned || (hold[v] == Hold::Anchored && !(reach[v] > 0));
+      if (!active[v] || stays) continue;
       Eigen::Vector3d mean = Eigen::Vector3d::Zero();
       double spacing = 0;
       for (int w : neighbours[v]) {
@@ -156,8 +163,7 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
       for (const auto& c : candidates) {
         int inverted_after = 0;
         const double pen = penalty_at(c, &inverted_after);
-        const bool within =
-            hold[v] != Hold::Anchored || (mesh.points[v] - start[v]).norm() <= options.anchor_reach * edge[v];
+        const bool within = hold[v] != Hold::Anchored || (mesh.points[v] - start[v]).norm() <= reach[v];
         if (within && pen < best_penalty && inverted_after <= inverted_before) {
           best_penalty = pen;
           best = c;
@@ -176,8 +182,8 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
     if (moves == 0) break;
   }
   for (int v = 0; v < num_points; ++v)
-    if (hold[v] == Hold::Anchored && edge[v] > 0)
-      result.max_anchor_shift = std::max(result.max_anchor_shift, (mesh.points[v] - start[v]).norm() / edge[v]);
+    if (hold[v] == Hold::Anchored && mean_edge[v] > 0)
+      result.max_anchor_shift = std::max(result.max_anchor_shift, (mesh.points[v] - start[v]).norm() / mean_edge[v]);
   result.inverted_after = count_inverted();
   result.min_scaled_jacobian_after = quality.empty() ? 0 : *std::min_element(quality.begin(), quality.end());
   return result;

@@ -95,6 +95,9 @@ TEST_CASE("quadmesh: the bundled fish gives a closed quad mesh, its quads kept w
   REQUIRE(report["hausdorff_relative"].get<double>() > 0);
   REQUIRE(report["hausdorff_relative"].get<double>() < 0.05);
   REQUIRE(report["smoothing"]["retraced"].get<int>() > 0);
+  // The relaxation moved layout vertices' points, within one edge of their landmarks.
+  REQUIRE(report["relaxation"]["max_landmark_shift"].get<double>() > 0);
+  REQUIRE(report["relaxation"]["max_landmark_shift"].get<double>() <= 1.0 + 1e-9);
 
   // The glTF loads: two triangles per quad.
   tinygltf::Model model;
@@ -205,9 +208,9 @@ TEST_CASE("quadmesh: usage errors exit with 1", "[apps]") {
 TEST_CASE("quadmesh: inverted quads of a reversed layout are blamed on the orientation, first ones named", "[apps]") {
   // The cube layout on a sphere, reversed: it then faces against the
   // sphere everywhere (the fish takes a minute to smooth its mirrored paths).
-  // Some of its quads invert (59 of 848 on a 5120-face sphere); the
-  // relaxation, the corners free to move, unfolds them all (min scaled
-  // Jacobian 0.04 there), so it is left out.
+  // Some of its quads invert; the relaxation, the corners free to move
+  // within an edge, unfolded them all on the shared 5120-face sphere (59 of
+  // 848, min scaled Jacobian 0.04 after), so it is left out.
   TempDir dir;
   const std::string out = dir.file("out");
   const std::string sphere = write_obj(dir.file("sphere.obj"), shapes::icosphere(8));

@@ -383,22 +383,24 @@ TEST_CASE("make_quad_mesh: disk layout on a disk mesh is the grid itself", "[qua
   REQUIRE(quality.max_angle_deviation_deg == Approx(0).margin(1e-6));
 }
 
-TEST_CASE("make_quad_mesh: no inverted quads with cube, octahedron and icosahedron layouts on a sphere, an ellipsoid and a bumpy shape", "[quad]") {
+TEST_CASE("make_quad_mesh: no inverted quads with cube, octahedron and icosahedron layouts on three shapes", "[quad]") {
   const PolygonSoup sphere = shapes::icosphere(10);
   PolygonSoup ellipsoid = sphere, bumpy = sphere;
   for (auto& p : ellipsoid.points) p = p.cwiseProduct(Eigen::Vector3d(1.7, 1.0, 0.7));
   for (auto& p : bumpy.points) p *= 1 + 0.08 * std::sin(5 * p.x()) * std::sin(4 * p.y() + 0.5) * std::cos(3 * p.z());
-  for (const auto& [layout_name, layout, patches] :
-       {std::tuple{"cube", shapes::cube_layout(), 6}, {"octahedron", shapes::octahedron_layout(), 24},
-        {"icosahedron", shapes::icosahedron_layout(), 60}}) {
+  // Each layout with its split faces (a triangle layout has all its faces
+  // split into three quads) and its quad patches.
+  double largest_shift = 0;
+  for (const auto& [layout_name, layout, split, patches] :
+       {std::tuple{"cube", shapes::cube_layout(), 0, 6}, {"octahedron", shapes::octahedron_layout(), 8, 24},
+        {"icosahedron", shapes::icosahedron_layout(), 20, 60}}) {
     for (const auto& [name, target] : {std::pair{"sphere", sphere}, {"ellipsoid", ellipsoid}, {"bumpy", bumpy}}) {
       INFO(layout_name << " on " << name);
       const Embedded e = embed_greedy_on(target, layout);
       quad::QuadMeshOptions options;
       options.faces = 600;
       const auto r = quad::make_quad_mesh(e.network, options);
-      // A triangle layout has every face split into three quads.
-      REQUIRE(r.layout.split_faces == (patches == 6 ? 0 : patches / 3));
+      REQUIRE(r.layout.split_faces == split);
       REQUIRE(static_cast<int>(r.layout.patches.size()) == patches);
       check_structure(r, e.layout, false);
       REQUIRE(count_inverted_against_target(r.mesh, e.embedding->mesh()) == 0);
@@ -408,8 +410,25 @@ TEST_CASE("make_quad_mesh: no inverted quads with cube, octahedron and icosahedr
       REQUIRE(quality.mean_scaled_jacobian > 0.9);
       // The parametrization's energy only goes down from the Tutte start.
       REQUIRE(r.parametrization_energy[1] <= r.parametrization_energy[0]);
+      // The relaxation keeps every layout vertex's point within one of its
+      // edges at the start (anchor_reach) of its landmark; measured here
+      // against its final edges, which the relaxation changes too, so with
+      // room.
+      REQUIRE(r.relaxation.max_anchor_shift <= 1.0 + 1e-9);
+      largest_shift = std::max(largest_shift, r.relaxation.max_anchor_shift);
+      std::vector<std::vector<int>> neighbours(r.mesh.points.size());
+      for (const auto& q : r.mesh.quads)
+        for (int k = 0; k < 4; ++k) neighbours[q[k]].push_back(q[(k + 1) % 4]);
+      for (const auto v : e.layout.vertices()) {
+        const int point = r.mesh.node_points[v.idx()];
+        double edge = 0;
+        for (int w : neighbours[point]) edge += (r.mesh.points[w] - r.mesh.points[point]).norm() / neighbours[point].size();
+        REQUIRE((r.mesh.points[point] - e.network.mesh.position(e.network.landmarks[v.idx()])).norm() <= 1.5 * edge);
+      }
     }
   }
+  // And some do move.
+  REQUIRE(largest_shift > 0);
 }
 
 TEST_CASE("SeamlessParametrization: injective, corners pinned, charts glued across every layout edge", "[quad]") {

@@ -58,8 +58,8 @@ int inverted(const quad::QuadMesh& mesh) {
 TEST_CASE("relax_quads: a layout vertex moves within its reach, a pinned point not at all", "[quad]") {
   const embed::RefinableMesh square = flat_square();
   const quad::SurfaceProjection surface(square, std::vector<char>(square.num_faces(), 1));
-  // The centre, at (0.5, 0.5) on the grid, pushed past its upper right
-  // neighbour's diagonal: the quads round it fold.
+  // The centre, at (0.5, 0.5) on the grid, pushed past its right
+  // neighbour (0.75, 0.5): the quads round it fold.
   const Eigen::Vector3d pushed(0.5 + 1.2 * kSpacing, 0.5 + 0.3 * kSpacing, 0.0);
   const quad::QuadMesh folded = grid_with_centre_at(pushed.x(), pushed.y());
   REQUIRE(inverted(folded) > 0);
@@ -91,6 +91,7 @@ TEST_CASE("relax_quads: a layout vertex moves within its reach, a pinned point n
       options.anchor_reach = reach;
       const quad::RelaxationResult r = quad::relax_quads(mesh, surface, hold, options);
       const double shift = (mesh.points[centre] - pushed).norm();
+      // A gradient step can end exactly at the reach: round-off allowed.
       REQUIRE(shift <= reach * edge * (1 + 1e-12));
       REQUIRE(r.max_anchor_shift == Approx(shift / edge));
       REQUIRE(mesh.points[centre].z() == Approx(0).margin(1e-12));  // still on the square

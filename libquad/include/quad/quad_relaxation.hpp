@@ -4,7 +4,8 @@
 // down the gradient of a penalty on their quads' corners (the squared
 // shortfall of each corner's scaled Jacobian below a target), and are
 // projected back onto the surface. A move is kept only if it lowers that
-// penalty and inverts no quad that was not inverted.
+// penalty and inverts no quad that was not inverted; a layout vertex's
+// point stays within a reach of its landmark.
 #include "quad/quad_mesh.hpp"
 
 #include "embed/refinable_mesh.hpp"
@@ -57,11 +58,12 @@ void assign_surface_normals(QuadMesh& mesh, const SurfaceProjection& surface);
 /// How a point of the mesh may move in relax_quads.
 enum class Hold : char {
   Free,
-  Anchored,  ///< within RelaxationOptions::anchor_reach of where it started (a layout vertex)
+  Anchored,  ///< within anchor_reach times its mean edge length at the start of where it started (a layout vertex)
   Pinned,    ///< not at all (the boundary of a disk layout)
 };
 
 /// Relaxes `mesh` on `surface`, each point as `hold` says.
+/// @throw std::invalid_argument unless `hold` has one entry per point.
 RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, const std::vector<Hold>& hold,
                              const RelaxationOptions& options = {});
 
