@@ -364,6 +364,14 @@ nb::dict quadmesh_call(const Mesh& layout, const Mesh& target, const Settings& s
   d["notices"] = quads.notices;
   d["embedding"] = e->summary;
   d["smoothing"] = e->smoothed ? nb::object(smoothing_summary(*e->smoothed)) : nb::none();
+  nb::dict relaxation;  // the keys and order of quadmesh's report.json
+  relaxation["moves"] = quads.relaxation.moves;
+  relaxation["inverted_before"] = quads.relaxation.inverted_before;
+  relaxation["inverted_after"] = quads.relaxation.inverted_after;
+  relaxation["min_scaled_jacobian_before"] = quads.relaxation.min_scaled_jacobian_before;
+  relaxation["min_scaled_jacobian_after"] = quads.relaxation.min_scaled_jacobian_after;
+  relaxation["max_landmark_shift"] = quads.relaxation.max_anchor_shift;
+  d["relaxation"] = relaxation;
   return d;
 }
 

@@ -32,6 +32,8 @@ def test_matches_the_report_of_the_command_line(tmp_path, hand_quads):
     assert list(q) == list(report)[1:list(report).index("vertices") + 1]  # same keys, same order
     assert hand_quads.embedding["cost"] == pytest.approx(report["embedding"]["cost"], rel=1e-12)
     assert hand_quads.edge_length == pytest.approx(report["quad_layout"]["edge_length"], rel=1e-12)
+    assert hand_quads.relaxation == pytest.approx(report["relaxation"], rel=1e-9)
+    assert list(hand_quads.relaxation) == list(report["relaxation"])
 
 
 def test_arrays_agree_with_the_figures(hand_quads):

@@ -172,6 +172,7 @@ class QuadMesh:
     notices: list
     embedding: dict
     smoothing: Optional[dict]
+    relaxation: dict
 
 
 _EMBEDDING_FIELDS = set(Embedding.__dataclass_fields__) - {"details", "paths"}
