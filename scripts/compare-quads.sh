@@ -5,7 +5,9 @@
 # ../shared/tools/quadcheck.py (inverted quads, scaled Jacobians against the
 # target's normals). Instant Meshes and the check's packages go into a
 # virtual environment under build/ made here: benchmark only, never a
-# dependency of the project.
+# dependency of the project. Cases: the synthetic cube layouts, the shared
+# data's layouts, the bundled examples, make-layout templates from 24
+# farthest points on shared real shapes, the penguin control mesh.
 #
 # usage: scripts/compare-quads.sh [BIN_DIR] [OUT_DIR]   (defaults: build/bin, build/compare-quads)
 # Prints one line per case and model: quads, inverted, min / mean / 5th percentile scaled Jacobian, seconds.
@@ -45,8 +47,13 @@ run_case() {  # NAME TARGET quadmesh-args...
   ours=$(quality "$dir/quads.obj" "$target")
   printf '%-28s %-14s %s %.1f\n' "$name" quadmesh "$ours" "$(awk "BEGIN { print $end - $start }")"
   local count=${ours%% *}
-  local im_seconds
-  im_seconds=$("$py" scripts/bench/instant_meshes.py "$target" "$count" "$out/$name-im.obj")
+  local im_target=$target im_seconds
+  if [ "${target##*.}" != obj ]; then  # Instant Meshes reads OBJ and PLY
+    im_target="$out/$name-target.obj"
+    "$py" -c 'import sys, trimesh; trimesh.load(sys.argv[1], process=False, force="mesh").export(sys.argv[2])' \
+      "$target" "$im_target"
+  fi
+  im_seconds=$("$py" scripts/bench/instant_meshes.py "$im_target" "$count" "$out/$name-im.obj")
   printf '%-28s %-14s %s %s\n' "$name" instant-meshes "$(quality "$out/$name-im.obj" "$target")" "$im_seconds"
 }
 
@@ -67,3 +74,16 @@ run_case spot-control "$objects/spot/spot.obj" --layout "$objects/spot/spot_cont
 run_case hand examples/hand/hand.obj --layout examples/hand/hand_layout.obj
 run_case hand-vulcan examples/hand/hand_vulcan.obj --layout examples/hand/hand_layout.obj \
   --landmarks examples/hand/hand_vulcan_landmarks.txt
+# make-layout templates: 24 farthest points on shared real shapes, the
+# layout made from them, then quad meshed with those landmarks.
+common=$data/github-common-3d-test-models/data
+for model in "homer $common/homer.obj" "cheburashka $common/cheburashka.obj" "spot-template $objects/spot/spot.obj" \
+             "armadillo $objects/armadillo/armadillo.obj" "penguin $objects/penguin/penguin.obj" \
+             "bunny-template $objects/bunny/bunny.obj" "cow $data/github-libigl-tutorial-data/cow.off" \
+             "hand-closed $objects/hand/hand_closed.obj"; do
+  set -- $model
+  "$py" scripts/bench/farthest_points.py "$2" 24 "$out/$1-landmarks.txt"
+  "$bin/make-layout" "$2" "$out/$1-landmarks.txt" --out "$out/$1-layout.obj" -q
+  run_case "$1" "$2" --layout "$out/$1-layout.obj" --landmarks "$out/$1-landmarks.txt"
+done
+run_case penguin-control "$objects/penguin/penguin.obj" --layout "$objects/penguin/penguin_control_mesh.obj"
