@@ -295,7 +295,10 @@ Json crossparam_report(const map::CrossParameterization& m, const MappedModel& a
                    {"rounds", m.rounds},
                    {"stopped", m.optimization_stopped},
                    {"kept", m.optimized ? "optimized" : "tutte"}}},
-                 {"untangling", {{"flipped_before", m.flipped_before_untangling}, {"moves", m.untangling_moves}}},
+                 {"untangling",
+                  {{"flipped_before", m.flipped_before_untangling},
+                   {"moves", m.untangling_moves},
+                   {"unfolding_moves", m.unfolding_moves}}},
                  {"relaxation",
                   {{"a_to_b", relaxation_json(m.relaxation_a_to_b)}, {"b_to_a", relaxation_json(m.relaxation_b_to_a)}}},
                  {"map_s", m.seconds}};

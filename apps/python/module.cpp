@@ -526,6 +526,7 @@ nb::tuple crossparam_call(const Mesh& layout, const Mesh& layout_b, const Mesh& 
   nb::dict untangling;
   untangling["flipped_before"] = m->flipped_before_untangling;
   untangling["moves"] = m->untangling_moves;
+  untangling["unfolding_moves"] = m->unfolding_moves;
   figures["untangling"] = untangling;
   nb::dict relaxation;
   for (const auto& [name, r] : {std::pair{"a_to_b", &m->relaxation_a_to_b}, std::pair{"b_to_a", &m->relaxation_b_to_a}}) {

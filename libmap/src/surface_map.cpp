@@ -633,6 +633,139 @@ int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, cons
   return moves;
 }
 
+int unfold_vertex_map(const embed::RefinableMesh& source, VertexMap& map, const embed::RefinableMesh& target,
+                      const SurfaceLocator& on_target, const std::vector<int>& fixed_vertices, double worst_allowed) {
+  const VertexStars stars = vertex_stars(source, map, fixed_vertices);
+  const auto& faces_at = stars.faces_at;
+  const int n = source.num_vertices();
+  std::vector<std::vector<int>> ring(n);
+  for (int v = 0; v < n; ++v) {
+    for (int f : faces_at[v])
+      for (int w : source.face_vertices(f))
+        if (w != v) ring[v].push_back(w);
+    std::sort(ring[v].begin(), ring[v].end());
+    ring[v].erase(std::unique(ring[v].begin(), ring[v].end()), ring[v].end());
+  }
+  auto mapped_star = [&](int v) {
+    if (map.image[v].face < 0 || faces_at[v].empty()) return false;
+    for (int w : ring[v])
+      if (map.image[w].face < 0) return false;
+    return true;
+  };
+  // Folded: one of its image triangles turns the other way in the plane of
+  // them all (their area normals summed).
+  auto folded = [&](int v) {
+    if (!mapped_star(v)) return false;
+    const Eigen::Vector3d p = position(target, map.image[v]);
+    std::vector<Eigen::Vector3d> normals;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int f : faces_at[v]) {
+      const auto fv = source.face_vertices(f);
+      const int k = static_cast<int>(std::find(fv.begin(), fv.end(), v) - fv.begin());
+      normals.push_back((position(target, map.image[fv[(k + 1) % 3]]) - p)
+                            .cross(position(target, map.image[fv[(k + 2) % 3]]) - p));
+      sum += normals.back();
+    }
+    return std::any_of(normals.begin(), normals.end(), [&](const Eigen::Vector3d& m) { return !(m.dot(sum) > 0); });
+  };
+  // What moving `movers` changes: their triangles (a flip counts far more
+  // than a fold, so that no fold is traded for one) and the folds of their
+  // stars' vertices; and the largest conformal ratio of their triangles.
+  struct Local {
+    long long bad = 0;
+    double worst = 1;
+  };
+  auto local = [&](const std::vector<int>& movers) {
+    std::vector<int> faces, vertices;
+    for (int v : movers) {
+      faces.insert(faces.end(), faces_at[v].begin(), faces_at[v].end());
+      vertices.push_back(v);
+      vertices.insert(vertices.end(), ring[v].begin(), ring[v].end());
+    }
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    std::sort(vertices.begin(), vertices.end());
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+    Local l;
+    for (int f : faces) {
+      const double r = conformal_ratio(triangle_image(source, map, target, f));
+      if (std::isinf(r)) l.bad += 1000;
+      else l.worst = std::max(l.worst, r);
+    }
+    for (int v : vertices) l.bad += folded(v);
+    return l;
+  };
+  // Where a vertex may go: on the way to the mean of its ring's images, and
+  // round it in the tangent plane.
+  auto tries_for = [&](int v) {
+    const Eigen::Vector3d from = position(target, map.image[v]);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    double spacing = 0;
+    for (int w : ring[v]) {
+      mean += position(target, map.image[w]);
+      spacing += (position(target, map.image[w]) - from).norm();
+    }
+    mean /= static_cast<double>(ring[v].size());
+    spacing /= static_cast<double>(ring[v].size());
+    std::vector<Eigen::Vector3d> tries{from};
+    for (double step : {1.0, 0.75, 0.5, 0.25}) tries.push_back(from + step * (mean - from));
+    const Eigen::Vector3d normal = target.face_area_normal(map.image[v].face).normalized();
+    const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+    for (int k = 0; k < 8; ++k)
+      tries.push_back(from + 0.4 * spacing * (std::cos(k * EIGEN_PI / 4) * t1 + std::sin(k * EIGEN_PI / 4) * t2));
+    return tries;
+  };
+  int moves = 0;
+  // A pair tries 13 x 13 points, each judged on some 20 stars: a map
+  // folded in thousands of places would take minutes, and is the
+  // untangling's to mend, not this.
+  long long tries_left = 1'000'000;
+  for (int round = 0; round < 10 && tries_left > 0; ++round) {
+    std::vector<int> folds;
+    for (int v = 0; v < n; ++v)
+      if (folded(v)) folds.push_back(v);
+    int round_moves = 0;
+    for (int v : folds) {
+      // v alone, or v with one of its ring: a fold can need both to move.
+      std::vector<int> partners{-1};
+      partners.insert(partners.end(), ring[v].begin(), ring[v].end());
+      for (int u : partners) {
+        if (!folded(v) || tries_left <= 0) break;
+        std::vector<int> movers;
+        for (int w : {v, u})
+          if (w >= 0 && !stars.fixed[w] && mapped_star(w)) movers.push_back(w);
+        if (movers.empty() || (u >= 0 && movers.size() < 2 && movers[0] == v)) continue;
+        const Local before = local(movers);
+        const std::vector<Eigen::Vector3d> first = tries_for(movers[0]);
+        const std::vector<Eigen::Vector3d> second =
+            movers.size() > 1 ? tries_for(movers[1]) : std::vector<Eigen::Vector3d>{Eigen::Vector3d::Zero()};
+        std::vector<SurfacePoint> start, best;
+        for (int w : movers) start.push_back(map.image[w]);
+        best = start;
+        Local best_local = before;
+        tries_left -= static_cast<long long>(first.size() * second.size());
+        for (const Eigen::Vector3d& a : first) {
+          map.image[movers[0]] = on_target.locate(a);
+          for (const Eigen::Vector3d& b : second) {
+            if (movers.size() > 1) map.image[movers[1]] = on_target.locate(b);
+            const Local now = local(movers);
+            const bool better = now.bad < best_local.bad || (now.bad == best_local.bad && now.worst < 0.99 * best_local.worst);
+            if (better && now.worst <= std::max(before.worst, worst_allowed)) {
+              best_local = now;
+              for (size_t i = 0; i < movers.size(); ++i) best[i] = map.image[movers[i]];
+            }
+          }
+        }
+        for (size_t i = 0; i < movers.size(); ++i) map.image[movers[i]] = best[i];
+        round_moves += best_local.bad < before.bad || best_local.worst < before.worst;
+      }
+    }
+    moves += round_moves;
+    if (round_moves == 0) break;
+  }
+  return moves;
+}
+
 namespace {
 
 /// The star of one image vertex flattened into the plane of its image
@@ -1397,6 +1530,27 @@ CrossParameterization cross_parameterize(const embed::PathNetwork& a, const embe
     say("map: untangled, " + std::to_string(result.flipped_before_untangling) + " -> " +
         std::to_string(flipped(result)) + " flipped triangles in " + std::to_string(result.untangling_moves) +
         " moves");
+  }
+  // Folds the flip test does not see (a star pulled over a tip of the
+  // target, its slivers still facing outwards) go next: they hold the
+  // relaxation's worst triangles (cat/horse 26.2 -> 7.1, docs/BENCHMARKS.md).
+  {
+    const auto unfolding_start = std::chrono::steady_clock::now();
+    // The two directions only read the meshes (as the relaxation's below).
+    auto b_to_a = std::async(std::launch::async, [&] {
+      return unfold_vertex_map(b_mesh, result.b_to_a, a_mesh, a_side.locator, b.landmarks,
+                               std::max(10.0, result.distortion_b_to_a.max_conformal_ratio));
+    });
+    result.unfolding_moves = unfold_vertex_map(a_mesh, result.a_to_b, b_mesh, b_side.locator, a.landmarks,
+                                               std::max(10.0, result.distortion_a_to_b.max_conformal_ratio));
+    result.unfolding_moves += b_to_a.get();
+    if (result.unfolding_moves > 0) {
+      result.distortion_a_to_b = measure_distortion(a_mesh, result.a_to_b, b_mesh);
+      result.distortion_b_to_a = measure_distortion(b_mesh, result.b_to_a, a_mesh);
+      say("map: unfolded in " + std::to_string(result.unfolding_moves) + " moves (" +
+          std::to_string(std::chrono::duration<double>(std::chrono::steady_clock::now() - unfolding_start).count()) +
+          " s)");
+    }
   }
 
   if (settings.relaxation.max_sweeps > 0) {

@@ -439,3 +439,48 @@ TEST_CASE("map file: round trip and refusals", "[map]") {
   REQUIRE(outside.a_to_b.image[1].face == -1);
   REQUIRE(outside.b_to_a.image[0].barycentric == Eigen::Vector3d(0.5, 0.5, 0));
 }
+
+TEST_CASE("unfold_vertex_map: a star pushed over its ring unfolds, landmarks staying", "[map]") {
+  const RefinableMesh sphere(shapes::icosphere(8));
+  const map::SurfaceLocator locator(sphere);
+  std::vector<std::vector<int>> faces_at(sphere.num_vertices());
+  for (int f = 0; f < sphere.num_faces(); ++f)
+    for (int v : sphere.face_vertices(f)) faces_at[v].push_back(f);
+  // Stars whose image triangles do not all face the way of their sum,
+  // computed here from the image positions alone.
+  auto folded_stars = [&](const map::VertexMap& m) {
+    int count = 0;
+    for (int v = 0; v < sphere.num_vertices(); ++v) {
+      std::vector<Eigen::Vector3d> normals;
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (int f : faces_at[v]) {
+        const auto fv = sphere.face_vertices(f);
+        const Eigen::Vector3d a = map::position(sphere, m.image[fv[0]]), b = map::position(sphere, m.image[fv[1]]),
+                              c = map::position(sphere, m.image[fv[2]]);
+        normals.push_back((b - a).cross(c - a));
+        sum += normals.back();
+      }
+      count += std::any_of(normals.begin(), normals.end(), [&](const Eigen::Vector3d& n) { return !(n.dot(sum) > 0); });
+    }
+    return count;
+  };
+  const map::VertexMap identity = identity_map(sphere, locator);
+  map::VertexMap identity_copy = identity;
+  REQUIRE(folded_stars(identity) == 0);
+  REQUIRE(map::unfold_vertex_map(sphere, identity_copy, sphere, locator, {}, 10) == 0);
+
+  // One image pushed past a neighbour's: its star and the stars round it fold.
+  const int v = 100, w = sphere.to_vertex(sphere.out_halfedge(v));
+  map::VertexMap pushed = identity;
+  pushed.image[v] = locator.locate(sphere.position(v) + 1.6 * (sphere.position(w) - sphere.position(v)));
+  REQUIRE(folded_stars(pushed) > 0);
+  const std::vector<int> fixed = {w, 0};
+  const int moves = map::unfold_vertex_map(sphere, pushed, sphere, locator, fixed, 10);
+  REQUIRE(moves > 0);
+  REQUIRE(folded_stars(pushed) == 0);
+  REQUIRE(map::measure_distortion(sphere, pushed, sphere).flipped_count == 0);
+  for (int f : fixed) {
+    REQUIRE(pushed.image[f].face == identity.image[f].face);
+    REQUIRE(pushed.image[f].barycentric == identity.image[f].barycentric);
+  }
+}

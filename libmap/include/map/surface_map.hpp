@@ -161,6 +161,9 @@ struct CrossParameterization {
   /// before that (0 if there were none), and the moves made. The overlay and
   /// the energies are the charts'.
   int flipped_before_untangling = 0, untangling_moves = 0;
+  /// Then the vertices whose image stars fold though no triangle flips
+  /// (unfold_vertex_map) move: the moves made, both directions.
+  int unfolding_moves = 0;
   /// Then the vertex maps are relaxed for lower distortion (relax_vertex_map),
   /// moving from where the untangling left them by the shifts reported here.
   VertexMapRelaxation relaxation_a_to_b, relaxation_b_to_a;
@@ -202,6 +205,19 @@ Distortion measure_distortion(const embed::RefinableMesh& source, const VertexMa
 /// made (a vertex may move in several rounds).
 int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, const embed::RefinableMesh& target,
                         const SurfaceLocator& on_target, const std::vector<int>& fixed_vertices, double worst_allowed);
+
+/// Moves the images of vertices whose image star folds: one of its image
+/// triangles turns the other way in the plane of them all (their area
+/// normals summed), which the flip test of measure_distortion can pass on a
+/// tip or ridge of `target`. Each such vertex, alone or with one of its
+/// neighbours, tries points (on the way to the mean of its neighbours'
+/// images, round it in the tangent plane; for two, every pair of theirs)
+/// and moves to the ones that leave the fewest folds and flipped triangles
+/// round them (never a flip more), or as many with a lower largest conformal
+/// ratio, none above max(`worst_allowed`, the largest before); landmarks in
+/// `fixed_vertices` stay. Up to 10 rounds; returns the moves made.
+int unfold_vertex_map(const embed::RefinableMesh& source, VertexMap& map, const embed::RefinableMesh& target,
+                      const SurfaceLocator& on_target, const std::vector<int>& fixed_vertices, double worst_allowed);
 
 /// Lowers the distortion of a vertex map on the surfaces (the energy of
 /// VertexMapRelaxation); the images of `fixed_vertices`, of vertices next to
