@@ -711,12 +711,13 @@ int unfold_vertex_map(const embed::RefinableMesh& source, VertexMap& map, const 
     for (double step : {1.0, 0.75, 0.5, 0.25}) tries.push_back(from + step * (mean - from));
     const Eigen::Vector3d normal = target.face_area_normal(map.image[v].face).normalized();
     const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
-    for (int k = 0; k < 8; ++k)
-      tries.push_back(from + 0.4 * spacing * (std::cos(k * EIGEN_PI / 4) * t1 + std::sin(k * EIGEN_PI / 4) * t2));
+    for (double radius : {0.2, 0.5})
+      for (int k = 0; k < 8; ++k)
+        tries.push_back(from + radius * spacing * (std::cos(k * EIGEN_PI / 4) * t1 + std::sin(k * EIGEN_PI / 4) * t2));
     return tries;
   };
   int moves = 0;
-  // A pair tries 13 x 13 points, each judged on some 20 stars: a map
+  // A pair tries 21 x 21 points, each judged on some 20 stars: a map
   // folded in thousands of places would take minutes, and is the
   // untangling's to mend, not this.
   long long tries_left = 1'000'000;
@@ -1537,12 +1538,13 @@ CrossParameterization cross_parameterize(const embed::PathNetwork& a, const embe
   {
     const auto unfolding_start = std::chrono::steady_clock::now();
     // The two directions only read the meshes (as the relaxation's below).
+    // A moved star may reach a conformal ratio of 10, not the direction's
+    // largest as in the untangling: with that, cat/horse's fold came out as
+    // a ratio of 39 instead of 7 (docs/BENCHMARKS.md).
     auto b_to_a = std::async(std::launch::async, [&] {
-      return unfold_vertex_map(b_mesh, result.b_to_a, a_mesh, a_side.locator, b.landmarks,
-                               std::max(10.0, result.distortion_b_to_a.max_conformal_ratio));
+      return unfold_vertex_map(b_mesh, result.b_to_a, a_mesh, a_side.locator, b.landmarks, 10.0);
     });
-    result.unfolding_moves = unfold_vertex_map(a_mesh, result.a_to_b, b_mesh, b_side.locator, a.landmarks,
-                                               std::max(10.0, result.distortion_a_to_b.max_conformal_ratio));
+    result.unfolding_moves = unfold_vertex_map(a_mesh, result.a_to_b, b_mesh, b_side.locator, a.landmarks, 10.0);
     result.unfolding_moves += b_to_a.get();
     if (result.unfolding_moves > 0) {
       result.distortion_a_to_b = measure_distortion(a_mesh, result.a_to_b, b_mesh);
