@@ -740,10 +740,10 @@ int unfold_vertex_map(const embed::RefinableMesh& source, VertexMap& map, const 
         const std::vector<Eigen::Vector3d> first = tries_for(movers[0]);
         const std::vector<Eigen::Vector3d> second =
             movers.size() > 1 ? tries_for(movers[1]) : std::vector<Eigen::Vector3d>{Eigen::Vector3d::Zero()};
-        std::vector<SurfacePoint> start, best;
-        for (int w : movers) start.push_back(map.image[w]);
-        best = start;
+        std::vector<SurfacePoint> best;
+        for (int w : movers) best.push_back(map.image[w]);
         Local best_local = before;
+        const double bound = std::max(before.worst, worst_allowed);
         tries_left -= static_cast<long long>(first.size() * second.size());
         for (const Eigen::Vector3d& a : first) {
           map.image[movers[0]] = on_target.locate(a);
@@ -751,7 +751,7 @@ int unfold_vertex_map(const embed::RefinableMesh& source, VertexMap& map, const 
             if (movers.size() > 1) map.image[movers[1]] = on_target.locate(b);
             const Local now = local(movers);
             const bool better = now.bad < best_local.bad || (now.bad == best_local.bad && now.worst < 0.99 * best_local.worst);
-            if (better && now.worst <= std::max(before.worst, worst_allowed)) {
+            if (better && now.worst <= bound) {
               best_local = now;
               for (size_t i = 0; i < movers.size(); ++i) best[i] = map.image[movers[i]];
             }
