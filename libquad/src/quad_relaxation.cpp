@@ -35,6 +35,26 @@ struct SurfaceProjection::Impl {
     }
     tree_.insert(triangles_.begin(), triangles_.end());
     tree_.accelerate_distance_queries();
+    // Vertex normals weighted by the corner angles (Thuermer and Wuethrich
+    // 1998) rather than by face area as RefinableMesh::vertex_normal: they
+    // do not lean towards a vertex's large triangles, so on a coarse,
+    // unevenly tessellated target the relaxation sees the smooth normal that
+    // other tools and the independent check see (cow template: 51 quads
+    // inverted by that check with area weights, 28 with these;
+    // docs/BENCHMARKS.md).
+    vertex_normals_.assign(mesh.num_vertices(), Eigen::Vector3d::Zero());
+    for (int f : faces_) {
+      const auto v = mesh.face_vertices(f);
+      const Eigen::Vector3d n = mesh.face_area_normal(f);
+      if (!(n.norm() > 0)) continue;
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d a = mesh.position(v[(k + 1) % 3]) - mesh.position(v[k]),
+                              b = mesh.position(v[(k + 2) % 3]) - mesh.position(v[k]);
+        vertex_normals_[v[k]] += std::atan2(a.cross(b).norm(), a.dot(b)) * n.normalized();
+      }
+    }
+    for (auto& n : vertex_normals_)
+      if (n.norm() > 0) n.normalize();
   }
 
   std::pair<Eigen::Vector3d, Eigen::Vector3d> project(const Eigen::Vector3d& p) const {
@@ -48,9 +68,8 @@ struct SurfaceProjection::Impl {
     Eigen::Vector3d normal = n.normalized();
     if (area2 > 0) {
       const double wa = (c - b).cross(q - b).dot(n) / area2, wb = (a - c).cross(q - c).dot(n) / area2;
-      const Eigen::Vector3d smooth = wa * mesh_.vertex_normal(v[0]).normalized() +
-                                     wb * mesh_.vertex_normal(v[1]).normalized() +
-                                     (1 - wa - wb) * mesh_.vertex_normal(v[2]).normalized();
+      const Eigen::Vector3d smooth =
+          wa * vertex_normals_[v[0]] + wb * vertex_normals_[v[1]] + (1 - wa - wb) * vertex_normals_[v[2]];
       if (smooth.norm() > 1e-12) normal = smooth.normalized();
     }
     return {q, normal};
@@ -59,6 +78,7 @@ struct SurfaceProjection::Impl {
   const embed::RefinableMesh& mesh_;
   std::vector<Triangle> triangles_;
   std::vector<int> faces_;
+  std::vector<Eigen::Vector3d> vertex_normals_;  ///< angle-weighted, unit
   Tree tree_;
 };
 

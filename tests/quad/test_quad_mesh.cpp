@@ -171,28 +171,45 @@ double max_distance_to_target(const quad::QuadMesh& m, const RefinableMesh& targ
 }
 
 /// Quads with a corner turning against the target: the corner's edges'
-/// cross product against the normal of the target triangle nearest to the
-/// corner (nothing shared with the library's quality code; CGAL's AABB tree
-/// finds the nearest triangle).
-int count_inverted_against_target(const quad::QuadMesh& m, const RefinableMesh& target) {
+/// cross product against the target's smooth normal at the corner's nearest
+/// point, interpolated from the unrefined target's vertex normals weighted
+/// by corner angles, as ../shared/tools/quadcheck.py measures it (nothing
+/// shared with the library's quality code; CGAL's AABB tree finds the
+/// nearest triangle). Not the nearest triangle's own normal: on the vulcan
+/// hand one steep triangle's turns 46 degrees from the smooth normal, under
+/// a corner of scaled Jacobian 0.57 by the smooth one.
+int count_inverted_against_target(const quad::QuadMesh& m, const RefinableMesh& refined_target) {
+  RefinableMesh target = refined_target;
+  while (target.num_splits() > 0) target.undo_split();
+  std::vector<Eigen::Vector3d> vertex_normals(target.num_vertices(), Eigen::Vector3d::Zero());
   using Triangles = std::vector<K::Triangle_3>;
   using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>>>;
   Triangles triangles;
-  std::vector<Eigen::Vector3d> normals;
   for (int f = 0; f < target.num_faces(); ++f) {
     const auto v = target.face_vertices(f);
     const Eigen::Vector3d a = target.position(v[0]), b = target.position(v[1]), c = target.position(v[2]);
     triangles.emplace_back(K::Point_3(a.x(), a.y(), a.z()), K::Point_3(b.x(), b.y(), b.z()), K::Point_3(c.x(), c.y(), c.z()));
-    normals.push_back((b - a).cross(c - a).normalized());
+    const Eigen::Vector3d normal = (b - a).cross(c - a).normalized();
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d p = target.position(v[k]);
+      const Eigen::Vector3d u = target.position(v[(k + 1) % 3]) - p, w = target.position(v[(k + 2) % 3]) - p;
+      vertex_normals[v[k]] += std::acos(std::clamp(u.normalized().dot(w.normalized()), -1.0, 1.0)) * normal;
+    }
   }
+  for (auto& n : vertex_normals) n.normalize();
   const Tree tree(triangles.begin(), triangles.end());
   int inverted = 0;
   for (const auto& q : m.quads) {
     bool bad = false;
     for (int k = 0; k < 4; ++k) {
       const Eigen::Vector3d& x = m.points[q[k]];
-      const auto nearest = tree.closest_point_and_primitive(K::Point_3(x.x(), x.y(), x.z())).second;
-      const Eigen::Vector3d& n = normals[static_cast<size_t>(nearest - triangles.begin())];
+      const auto [nearest, primitive] = tree.closest_point_and_primitive(K::Point_3(x.x(), x.y(), x.z()));
+      const auto v = target.face_vertices(static_cast<int>(primitive - triangles.begin()));
+      const Eigen::Vector3d a = target.position(v[0]), b = target.position(v[1]), c = target.position(v[2]);
+      const Eigen::Vector3d y(nearest.x(), nearest.y(), nearest.z());
+      const double area = (b - a).cross(c - a).norm();
+      const double wa = (b - y).cross(c - y).norm() / area, wb = (c - y).cross(a - y).norm() / area;
+      const Eigen::Vector3d n = wa * vertex_normals[v[0]] + wb * vertex_normals[v[1]] + (1 - wa - wb) * vertex_normals[v[2]];
       const Eigen::Vector3d e_next = m.points[q[(k + 1) % 4]] - x, e_prev = m.points[q[(k + 3) % 4]] - x;
       if (!(e_next.cross(e_prev).dot(n) > 0)) bad = true;
     }
@@ -606,6 +623,9 @@ TEST_CASE("smooth_paths then make_quad_mesh: no flipped quads on a bumpy shape",
   REQUIRE(quality.flipped_quads == 0);
   REQUIRE(quality.degenerate_quads == 0);
   REQUIRE(count_inverted_against_target(r.mesh, e.embedding->mesh()) == 0);
+  quad::QuadMesh one_reversed = r.mesh;  // the check sees an inverted quad
+  std::reverse(one_reversed.quads[7].begin(), one_reversed.quads[7].end());
+  REQUIRE(count_inverted_against_target(one_reversed, e.embedding->mesh()) == 1);
   REQUIRE(max_distance_to_target(r.mesh, e.embedding->mesh()) < 1e-6 * 3);
 }
 

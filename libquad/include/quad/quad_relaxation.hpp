@@ -41,7 +41,7 @@ public:
   SurfaceProjection(const SurfaceProjection&) = delete;
   SurfaceProjection& operator=(const SurfaceProjection&) = delete;
   /// The closest surface point and the normal there, interpolated from the
-  /// vertex normals of its face.
+  /// angle-weighted vertex normals of its face.
   std::pair<Eigen::Vector3d, Eigen::Vector3d> project(const Eigen::Vector3d& p) const;
 
 private:
