@@ -26,10 +26,12 @@ Eigen::Vector3d vector(const K::Point_3& p) { return {p.x(), p.y(), p.z()}; }
 
 struct SurfaceProjection::Impl {
   Impl(const embed::RefinableMesh& mesh, const std::vector<char>& face_in_surface) : mesh_(mesh) {
+    primitive_of_face_.assign(mesh.num_faces(), -1);
     for (int f = 0; f < mesh.num_faces(); ++f) {
       if (!face_in_surface[f]) continue;
       const auto v = mesh.face_vertices(f);
       auto p = [&](int k) { return K::Point_3(mesh.position(v[k]).x(), mesh.position(v[k]).y(), mesh.position(v[k]).z()); };
+      primitive_of_face_[f] = static_cast<int>(triangles_.size());
       triangles_.emplace_back(p(0), p(1), p(2));
       faces_.push_back(f);
     }
@@ -57,8 +59,14 @@ struct SurfaceProjection::Impl {
       if (n.norm() > 0) n.normalize();
   }
 
-  std::pair<Eigen::Vector3d, Eigen::Vector3d> project(const Eigen::Vector3d& p) const {
-    const auto [closest, primitive] = tree_.closest_point_and_primitive(K::Point_3(p.x(), p.y(), p.z()));
+  SurfaceProjection::Projection project(const Eigen::Vector3d& p, const SurfaceProjection::Projection* near) const {
+    const K::Point_3 query(p.x(), p.y(), p.z());
+    const auto [closest, primitive] =
+        near && near->face >= 0
+            ? tree_.closest_point_and_primitive(
+                  query, {K::Point_3(near->position.x(), near->position.y(), near->position.z()),
+                          triangles_.begin() + primitive_of_face_[near->face]})
+            : tree_.closest_point_and_primitive(query);
     const Eigen::Vector3d q = vector(closest);
     const int f = faces_[primitive - triangles_.begin()];
     const auto v = mesh_.face_vertices(f);
@@ -72,13 +80,14 @@ struct SurfaceProjection::Impl {
           wa * vertex_normals_[v[0]] + wb * vertex_normals_[v[1]] + (1 - wa - wb) * vertex_normals_[v[2]];
       if (smooth.norm() > 1e-12) normal = smooth.normalized();
     }
-    return {q, normal};
+    return {q, normal, f};
   }
 
   const embed::RefinableMesh& mesh_;
   std::vector<Triangle> triangles_;
-  std::vector<int> faces_;
-  std::vector<Eigen::Vector3d> vertex_normals_;  ///< angle-weighted, unit
+  std::vector<int> faces_;                         ///< mesh face of each triangle
+  std::vector<int> primitive_of_face_;             ///< the reverse (-1: not in the surface)
+  std::vector<Eigen::Vector3d> vertex_normals_;    ///< angle-weighted, unit
   Tree tree_;
 };
 
@@ -86,12 +95,16 @@ SurfaceProjection::SurfaceProjection(const embed::RefinableMesh& mesh, const std
     : impl_(std::make_unique<Impl>(mesh, face_in_surface)) {}
 SurfaceProjection::~SurfaceProjection() = default;
 
-std::pair<Eigen::Vector3d, Eigen::Vector3d> SurfaceProjection::project(const Eigen::Vector3d& p) const {
-  return impl_->project(p);
+SurfaceProjection::Projection SurfaceProjection::project(const Eigen::Vector3d& p) const {
+  return impl_->project(p, nullptr);
+}
+
+SurfaceProjection::Projection SurfaceProjection::project(const Eigen::Vector3d& p, const Projection& near) const {
+  return impl_->project(p, &near);
 }
 
 void assign_surface_normals(QuadMesh& mesh, const SurfaceProjection& surface) {
-  for (size_t v = 0; v < mesh.points.size(); ++v) mesh.point_normals[v] = surface.project(mesh.points[v]).second;
+  for (size_t v = 0; v < mesh.points.size(); ++v) mesh.point_normals[v] = surface.project(mesh.points[v]).normal;
 }
 
 RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, const std::vector<Hold>& hold,
@@ -119,11 +132,26 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
     reach[v] = options.anchor_reach * mean_edge[v];
   }
   const std::vector<Eigen::Vector3d> start = mesh.points;
+  // Each point's projection, where the searches for its moves start.
+  std::vector<SurfaceProjection::Projection> projection(num_points);
+  for (int v = 0; v < num_points; ++v) projection[v] = surface.project(mesh.points[v]);
   std::vector<double> quality = scaled_jacobians(mesh);
   auto count_inverted = [&] { return static_cast<int>(std::count_if(quality.begin(), quality.end(), [](double j) { return j <= 0; })); };
   result.inverted_before = count_inverted();
   result.min_scaled_jacobian_before = quality.empty() ? 0 : *std::min_element(quality.begin(), quality.end());
 
+  // A point's candidates and verdict depend only on the points of its
+  // quads: one that stayed is tried again only once one of those has moved
+  // (moves are counted in `moves_made`; the same result, in less time).
+  long long moves_made = 0;
+  std::vector<long long> moved_at(num_points, -1), stayed_at(num_points, -1);
+  auto unchanged_since_stayed = [&](int v) {
+    if (stayed_at[v] < 0) return false;
+    for (int q : quads_at[v])
+      for (int w : mesh.quads[q])
+        if (moved_at[w] >= stayed_at[v]) return false;
+    return true;
+  };
   for (int round = 0; round < options.rounds; ++round) {
     std::vector<char> active(num_points, 0);
     for (size_t q = 0; q < mesh.quads.size(); ++q)
@@ -139,7 +167,7 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
     int moves = 0;
     for (int v = 0; v < num_points; ++v) {
       const bool stays = hold[v] == Hold::Pinned || (hold[v] == Hold::Anchored && !(reach[v] > 0));
-      if (!active[v] || stays) continue;
+      if (!active[v] || stays || unchanged_since_stayed(v)) continue;
       Eigen::Vector3d mean = Eigen::Vector3d::Zero();
       double spacing = 0;
       for (int w : neighbours[v]) {
@@ -152,7 +180,9 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
       // Penalty of the quads around v: sum over their corners of
       // max(0, target - J)^2, J the corner's scaled Jacobian.
       auto penalty_at = [&](const Eigen::Vector3d& p, int* inverted) {
-        std::tie(mesh.points[v], mesh.point_normals[v]) = surface.project(p);
+        const SurfaceProjection::Projection onto = surface.project(p, projection[v]);
+        mesh.points[v] = onto.position;
+        mesh.point_normals[v] = onto.normal;
         double sum = 0;
         *inverted = 0;
         for (int q : quads_at[v]) {
@@ -192,10 +222,14 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
       if (best == old_point) {
         mesh.points[v] = old_point;
         mesh.point_normals[v] = old_normal;
+        stayed_at[v] = moves_made;
         continue;
       }
       penalty_at(best, &ignored);
+      projection[v] = surface.project(best, projection[v]);
       for (int q : quads_at[v]) quality[q] = scaled_jacobian(mesh, q);
+      moved_at[v] = moves_made++;
+      stayed_at[v] = -1;
       ++moves;
     }
     result.moves += moves;

@@ -40,9 +40,16 @@ public:
   ~SurfaceProjection();
   SurfaceProjection(const SurfaceProjection&) = delete;
   SurfaceProjection& operator=(const SurfaceProjection&) = delete;
-  /// The closest surface point and the normal there, interpolated from the
-  /// angle-weighted vertex normals of its face.
-  std::pair<Eigen::Vector3d, Eigen::Vector3d> project(const Eigen::Vector3d& p) const;
+  struct Projection {
+    Eigen::Vector3d position;  ///< the closest surface point
+    Eigen::Vector3d normal;    ///< there, interpolated from the angle-weighted vertex normals of its face
+    int face = -1;             ///< that face of the mesh
+  };
+  Projection project(const Eigen::Vector3d& p) const;
+  /// The same, the search started from `near`, the projection of a point
+  /// close to p: the tree is pruned by its distance from the start (the
+  /// relaxation's small moves take half the time).
+  Projection project(const Eigen::Vector3d& p, const Projection& near) const;
 
 private:
   struct Impl;
