@@ -31,7 +31,8 @@ and seamlessly: the layout edges may move across the surface, no triangle
 inverts, distortion (mostly angles) is minimized. The integer grid of every
 rectangle is lifted to the surface, so the quad mesh's base complex is
 exactly the layout; last, points around poor quads are relaxed on the
-surface (--no-relax keeps the grid as lifted). In a layout with faces other
+surface, then all points for squarer quads (--no-relax keeps the grid as
+lifted). In a layout with faces other
 than quads, those are first split on the surface, every n-gon into n quads
 around a centre point; its quads stay whole.
 Quads per layout edge come from --edge-length (default: the target's mean
@@ -82,7 +83,7 @@ int main(int argc, char** argv) {
   quad::SmoothingOptions smoothing;
   app.add_flag("--no-smooth", no_smooth, "keep the shortest paths (default: smooth them first, Praun 2001)");
   bool no_relax = false;
-  app.add_flag("--no-relax", no_relax, "skip the final relaxation of the points around poor quads");
+  app.add_flag("--no-relax", no_relax, "skip the final relaxation of the points on the surface");
   bool keep_valence_two = false;
   app.add_flag("--keep-valence-2", keep_valence_two,
                "keep the layout's vertices with two edges as landmarks (default: drop them, their two edges "

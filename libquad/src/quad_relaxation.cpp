@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -41,9 +42,11 @@ struct SurfaceProjection::Impl {
     // 1998) rather than by face area as RefinableMesh::vertex_normal: they
     // do not lean towards a vertex's large triangles, so on a coarse,
     // unevenly tessellated target the relaxation sees the smooth normal that
-    // other tools and the independent check see (cow template: 51 quads
-    // inverted by that check with area weights, 28 with these;
-    // docs/BENCHMARKS.md).
+    // other tools and the independent check see (cow template, Kraevoy: 51
+    // quads inverted by that check with area weights, 28 with these;
+    // docs/BENCHMARKS.md). A closed target's surface is its unrefined mesh
+    // (quad_surface); on a disk it is the refined one, where a vertex a path
+    // put inside a face gets that face's normal.
     vertex_normals_.assign(mesh.num_vertices(), Eigen::Vector3d::Zero());
     for (int f : faces_) {
       const auto v = mesh.face_vertices(f);
@@ -61,9 +64,9 @@ struct SurfaceProjection::Impl {
 
   SurfaceProjection::Projection project(const Eigen::Vector3d& p, const SurfaceProjection::Projection* near) const {
     const K::Point_3 query(p.x(), p.y(), p.z());
+    const bool hinted = near && near->face >= 0 && primitive_of_face_[near->face] >= 0;
     const auto [closest, primitive] =
-        near && near->face >= 0
-            ? tree_.closest_point_and_primitive(
+        hinted ? tree_.closest_point_and_primitive(
                   query, {K::Point_3(near->position.x(), near->position.y(), near->position.z()),
                           triangles_.begin() + primitive_of_face_[near->face]})
             : tree_.closest_point_and_primitive(query);
@@ -140,9 +143,12 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
   result.inverted_before = count_inverted();
   result.min_scaled_jacobian_before = quality.empty() ? 0 : *std::min_element(quality.begin(), quality.end());
 
-  // A point's candidates and verdict depend only on the points of its
-  // quads: one that stayed is tried again only once one of those has moved
-  // (moves are counted in `moves_made`; the same result, in less time).
+  // A point's candidates and verdict depend only on the positions and
+  // normals of the points of its quads (its own projection among them),
+  // on its hold, start and reach, and on the phase's settings: one that
+  // stayed is tried again only once a point of its quads has moved since
+  // (the same result in less time; reading anything else in `trial`,
+  // quality[] say, would break that). Stamps count the moves made.
   long long moves_made = 0;
   std::vector<long long> moved_at(num_points, -1), stayed_at(num_points, -1);
   auto unchanged_since_stayed = [&](int v) {
@@ -152,89 +158,103 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
         if (moved_at[w] >= stayed_at[v]) return false;
     return true;
   };
-  for (int round = 0; round < options.rounds; ++round) {
-    std::vector<char> active(num_points, 0);
-    for (size_t q = 0; q < mesh.quads.size(); ++q)
-      if (quality[q] < options.poor_quality)
-        for (int v : mesh.quads[q]) active[v] = 1;
-    for (int ring = 0; ring < options.rings; ++ring) {
-      std::vector<char> grown = active;
-      for (int v = 0; v < num_points; ++v)
-        if (active[v])
-          for (int w : neighbours[v]) grown[w] = 1;
-      active = std::move(grown);
-    }
-    int moves = 0;
-    for (int v = 0; v < num_points; ++v) {
-      const bool stays = hold[v] == Hold::Pinned || (hold[v] == Hold::Anchored && !(reach[v] > 0));
-      if (!active[v] || stays || unchanged_since_stayed(v)) continue;
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      double spacing = 0;
-      for (int w : neighbours[v]) {
-        mean += mesh.points[w];
-        spacing += (mesh.points[w] - mesh.points[v]).norm();
+  // Rounds over the points near poor quads (everywhere: all points), each
+  // corner's shortfall below `target` penalized; with keep_lowest a move
+  // must also not lower the lowest corner round the point.
+  auto relax_rounds = [&](int rounds, double target, bool everywhere, bool keep_lowest) {
+    std::fill(stayed_at.begin(), stayed_at.end(), -1);
+    for (int round = 0; round < rounds; ++round) {
+      std::vector<char> active(num_points, everywhere ? 1 : 0);
+      for (size_t q = 0; q < mesh.quads.size() && !everywhere; ++q)
+        if (quality[q] < options.poor_quality)
+          for (int v : mesh.quads[q]) active[v] = 1;
+      for (int ring = 0; ring < options.rings && !everywhere; ++ring) {
+        std::vector<char> grown = active;
+        for (int v = 0; v < num_points; ++v)
+          if (active[v])
+            for (int w : neighbours[v]) grown[w] = 1;
+        active = std::move(grown);
       }
-      mean /= static_cast<double>(neighbours[v].size());
-      spacing /= static_cast<double>(neighbours[v].size());
-      const Eigen::Vector3d old_point = mesh.points[v], old_normal = mesh.point_normals[v];
-      // Penalty of the quads around v: sum over their corners of
-      // max(0, target - J)^2, J the corner's scaled Jacobian.
-      auto penalty_at = [&](const Eigen::Vector3d& p, int* inverted) {
-        const SurfaceProjection::Projection onto = surface.project(p, projection[v]);
-        mesh.points[v] = onto.position;
-        mesh.point_normals[v] = onto.normal;
-        double sum = 0;
-        *inverted = 0;
-        for (int q : quads_at[v]) {
-          const auto corners = corner_scaled_jacobians(mesh, q);
-          for (double j : corners) sum += std::pow(std::max(0.0, options.target_quality - j), 2);
-          *inverted += *std::min_element(corners.begin(), corners.end()) <= 0;
+      int moves = 0;
+      for (int v = 0; v < num_points; ++v) {
+        const bool stays = hold[v] == Hold::Pinned || (hold[v] == Hold::Anchored && !(reach[v] > 0));
+        if (!active[v] || stays || unchanged_since_stayed(v)) continue;
+        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+        double spacing = 0;
+        for (int w : neighbours[v]) {
+          mean += mesh.points[w];
+          spacing += (mesh.points[w] - mesh.points[v]).norm();
         }
-        return sum;
-      };
-      int inverted_before = 0;
-      const double penalty_before = penalty_at(old_point, &inverted_before);
-      // Candidates: towards the neighbours' mean, and down the penalty's
-      // gradient in the tangent plane (central differences).
-      Eigen::Vector3d t1 = old_normal.unitOrthogonal(), t2 = old_normal.cross(t1);
-      const double h = 0.01 * spacing;
-      int ignored;
-      const Eigen::Vector3d gradient =
-          (penalty_at(old_point + h * t1, &ignored) - penalty_at(old_point - h * t1, &ignored)) / (2 * h) * t1 +
-          (penalty_at(old_point + h * t2, &ignored) - penalty_at(old_point - h * t2, &ignored)) / (2 * h) * t2;
-      Eigen::Vector3d to_mean = mean - old_point;
-      to_mean -= old_normal * old_normal.dot(to_mean);
-      std::vector<Eigen::Vector3d> candidates;
-      for (double step : {1.0, 0.5, 0.25}) candidates.push_back(old_point + step * to_mean);
-      if (gradient.norm() > 0)
-        for (double step : {0.5, 0.25, 0.1, 0.05}) candidates.push_back(old_point - step * spacing * gradient.normalized());
-      double best_penalty = penalty_before - 1e-12;
-      Eigen::Vector3d best = old_point;
-      for (const auto& c : candidates) {
-        int inverted_after = 0;
-        const double pen = penalty_at(c, &inverted_after);
-        const bool within = hold[v] != Hold::Anchored || (mesh.points[v] - start[v]).norm() <= reach[v];
-        if (within && pen < best_penalty && inverted_after <= inverted_before) {
-          best_penalty = pen;
-          best = c;
+        mean /= static_cast<double>(neighbours[v].size());
+        spacing /= static_cast<double>(neighbours[v].size());
+        const Eigen::Vector3d old_point = mesh.points[v], old_normal = mesh.point_normals[v];
+        struct Trial {
+          SurfaceProjection::Projection onto;
+          double penalty = 0;  ///< sum over v's quads' corners of max(0, target - J)^2
+          int inverted = 0;    ///< of v's quads
+          double lowest = 1;   ///< the lowest corner J of v's quads
+        };
+        auto trial = [&](const Eigen::Vector3d& p) {
+          Trial t{surface.project(p, projection[v])};
+          mesh.points[v] = t.onto.position;
+          mesh.point_normals[v] = t.onto.normal;
+          for (int q : quads_at[v]) {
+            const auto corners = corner_scaled_jacobians(mesh, q);
+            for (double j : corners) t.penalty += std::pow(std::max(0.0, target - j), 2);
+            const double lowest = *std::min_element(corners.begin(), corners.end());
+            t.inverted += lowest <= 0;
+            t.lowest = std::min(t.lowest, lowest);
+          }
+          return t;
+        };
+        const Trial before = trial(old_point);
+        if (before.penalty <= 1e-12) {  // no candidate can be better
+          mesh.points[v] = old_point;
+          mesh.point_normals[v] = old_normal;
+          stayed_at[v] = moves_made;
+          continue;
         }
+        // Candidates: towards the neighbours' mean, and down the penalty's
+        // gradient in the tangent plane (central differences).
+        Eigen::Vector3d to_mean = mean - old_point;
+        to_mean -= old_normal * old_normal.dot(to_mean);
+        std::vector<Eigen::Vector3d> candidates;
+        for (double step : {1.0, 0.5, 0.25}) candidates.push_back(old_point + step * to_mean);
+        const Eigen::Vector3d t1 = old_normal.unitOrthogonal(), t2 = old_normal.cross(t1);
+        const double h = 0.01 * spacing;
+        const Eigen::Vector3d gradient =
+            (trial(old_point + h * t1).penalty - trial(old_point - h * t1).penalty) / (2 * h) * t1 +
+            (trial(old_point + h * t2).penalty - trial(old_point - h * t2).penalty) / (2 * h) * t2;
+        if (gradient.norm() > 0)
+          for (double step : {0.5, 0.25, 0.1, 0.05}) candidates.push_back(old_point - step * spacing * gradient.normalized());
+        std::optional<Trial> best;
+        for (const auto& c : candidates) {
+          const Trial t = trial(c);
+          const bool within = hold[v] != Hold::Anchored || (t.onto.position - start[v]).norm() <= reach[v];
+          if (within && t.penalty < (best ? best->penalty : before.penalty - 1e-12) && t.inverted <= before.inverted &&
+              (!keep_lowest || t.lowest >= before.lowest))
+            best = t;
+        }
+        if (!best) {
+          mesh.points[v] = old_point;
+          mesh.point_normals[v] = old_normal;
+          stayed_at[v] = moves_made;
+          continue;
+        }
+        projection[v] = best->onto;
+        mesh.points[v] = best->onto.position;
+        mesh.point_normals[v] = best->onto.normal;
+        for (int q : quads_at[v]) quality[q] = scaled_jacobian(mesh, q);
+        moved_at[v] = moves_made++;
+        stayed_at[v] = -1;
+        ++moves;
       }
-      if (best == old_point) {
-        mesh.points[v] = old_point;
-        mesh.point_normals[v] = old_normal;
-        stayed_at[v] = moves_made;
-        continue;
-      }
-      penalty_at(best, &ignored);
-      projection[v] = surface.project(best, projection[v]);
-      for (int q : quads_at[v]) quality[q] = scaled_jacobian(mesh, q);
-      moved_at[v] = moves_made++;
-      stayed_at[v] = -1;
-      ++moves;
+      result.moves += moves;
+      if (moves == 0) break;
     }
-    result.moves += moves;
-    if (moves == 0) break;
-  }
+  };
+  relax_rounds(options.rounds, options.target_quality, false, false);
+  relax_rounds(options.smoothing_rounds, options.smoothing_target, true, true);
   for (int v = 0; v < num_points; ++v)
     if (hold[v] == Hold::Anchored && mean_edge[v] > 0)
       result.max_anchor_shift = std::max(result.max_anchor_shift, (mesh.points[v] - start[v]).norm() / mean_edge[v]);

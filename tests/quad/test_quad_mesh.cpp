@@ -173,8 +173,9 @@ double max_distance_to_target(const quad::QuadMesh& m, const RefinableMesh& targ
 /// Quads with a corner turning against the target: the corner's edges'
 /// cross product against the target's smooth normal at the corner's nearest
 /// point, interpolated from the unrefined target's vertex normals weighted
-/// by corner angles, as ../shared/tools/quadcheck.py measures it (nothing
-/// shared with the library's quality code; CGAL's AABB tree finds the
+/// by corner angles, as ../shared/tools/quadcheck.py measures it (its own
+/// code, none of the library's; the library's relaxation takes the same
+/// kind of normal, so both judge a corner alike; CGAL's AABB tree finds the
 /// nearest triangle). Not the nearest triangle's own normal: on the vulcan
 /// hand one steep triangle's turns 46 degrees from the smooth normal, under
 /// a corner of scaled Jacobian 0.57 by the smooth one.
@@ -208,7 +209,8 @@ int count_inverted_against_target(const quad::QuadMesh& m, const RefinableMesh& 
       const Eigen::Vector3d a = target.position(v[0]), b = target.position(v[1]), c = target.position(v[2]);
       const Eigen::Vector3d y(nearest.x(), nearest.y(), nearest.z());
       const double area = (b - a).cross(c - a).norm();
-      const double wa = (b - y).cross(c - y).norm() / area, wb = (c - y).cross(a - y).norm() / area;
+      const double wa = area > 0 ? (b - y).cross(c - y).norm() / area : 1.0 / 3,
+                   wb = area > 0 ? (c - y).cross(a - y).norm() / area : 1.0 / 3;
       const Eigen::Vector3d n = wa * vertex_normals[v[0]] + wb * vertex_normals[v[1]] + (1 - wa - wb) * vertex_normals[v[2]];
       const Eigen::Vector3d e_next = m.points[q[(k + 1) % 4]] - x, e_prev = m.points[q[(k + 3) % 4]] - x;
       if (!(e_next.cross(e_prev).dot(n) > 0)) bad = true;
@@ -623,6 +625,7 @@ TEST_CASE("smooth_paths then make_quad_mesh: no flipped quads on a bumpy shape",
   REQUIRE(quality.flipped_quads == 0);
   REQUIRE(quality.degenerate_quads == 0);
   REQUIRE(count_inverted_against_target(r.mesh, e.embedding->mesh()) == 0);
+  REQUIRE(r.mesh.quads.size() > 7);
   quad::QuadMesh one_reversed = r.mesh;  // the check sees an inverted quad
   std::reverse(one_reversed.quads[7].begin(), one_reversed.quads[7].end());
   REQUIRE(count_inverted_against_target(one_reversed, e.embedding->mesh()) == 1);

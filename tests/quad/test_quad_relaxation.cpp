@@ -1,6 +1,7 @@
 // libquad: the final relaxation of a quad mesh on its target, on a flat
 // grid where the answer is known: a point pushed across its neighbours folds
-// the quads round it, and the grid position unfolds them.
+// the quads round it, and the grid position unfolds them; a point pushed
+// less shears them, and the last rounds bring it back.
 #include "embed/polygon_soup.hpp"
 #include "embed/refinable_mesh.hpp"
 #include "quad/quad_relaxation.hpp"
@@ -8,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <numeric>
 
 namespace {
 
@@ -111,5 +113,44 @@ TEST_CASE("relax_quads: a layout vertex moves within its reach, a pinned point n
     REQUIRE(mesh.points == folded.points);
     REQUIRE(r.moves == 0);
     REQUIRE(r.inverted_after == r.inverted_before);
+  }
+}
+
+TEST_CASE("relax_quads: the last rounds square sheared quads, the worst corner never lower", "[quad]") {
+  const embed::RefinableMesh square = flat_square();
+  const quad::SurfaceProjection surface(square, std::vector<char>(square.num_faces(), 1));
+  // The centre a third of a cell off: its four quads sheared (every corner
+  // above the first rounds' 0.5, so only the last rounds move it).
+  const Eigen::Vector3d off(0.5 + 0.3 * kSpacing, 0.5 + 0.2 * kSpacing, 0.0);
+  const quad::QuadMesh sheared = grid_with_centre_at(off.x(), off.y());
+  auto corners = [](const quad::QuadMesh& mesh) {
+    std::vector<double> all;
+    for (size_t q = 0; q < mesh.quads.size(); ++q)
+      for (double j : quad::corner_scaled_jacobians(mesh, static_cast<int>(q))) all.push_back(j);
+    return all;
+  };
+  const std::vector<double> before = corners(sheared);
+  REQUIRE(*std::min_element(before.begin(), before.end()) > 0.5);
+  std::vector<quad::Hold> hold(sheared.points.size(), quad::Hold::Pinned);
+  const int centre = grid_index(2, 2);
+  hold[centre] = quad::Hold::Free;
+
+  SECTION("without them nothing moves") {
+    quad::QuadMesh mesh = sheared;
+    quad::RelaxationOptions options;
+    options.smoothing_rounds = 0;
+    REQUIRE(quad::relax_quads(mesh, surface, hold, options).moves == 0);
+    REQUIRE(mesh.points == sheared.points);
+  }
+  SECTION("with them the centre goes back towards the grid's") {
+    quad::QuadMesh mesh = sheared;
+    const quad::RelaxationResult r = quad::relax_quads(mesh, surface, hold);
+    REQUIRE(r.moves > 0);
+    const std::vector<double> after = corners(mesh);
+    auto mean = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / v.size(); };
+    REQUIRE(mean(after) > mean(before));
+    REQUIRE(*std::min_element(after.begin(), after.end()) >= *std::min_element(before.begin(), before.end()));
+    REQUIRE((mesh.points[centre] - Eigen::Vector3d(0.5, 0.5, 0)).norm() < 0.5 * (off - Eigen::Vector3d(0.5, 0.5, 0)).norm());
+    REQUIRE(mesh.points[centre].z() == Approx(0).margin(1e-12));
   }
 }

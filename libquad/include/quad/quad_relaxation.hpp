@@ -5,13 +5,13 @@
 // shortfall of each corner's scaled Jacobian below a target), and are
 // projected back onto the surface. A move is kept only if it lowers that
 // penalty and inverts no quad that was not inverted; a layout vertex's
-// point stays within a reach of its landmark.
+// point stays within a reach of its landmark. Then every point moves so,
+// for squarer quads everywhere, no move lowering the lowest corner round it.
 #include "quad/quad_mesh.hpp"
 
 #include "embed/refinable_mesh.hpp"
 
 #include <memory>
-#include <utility>
 #include <vector>
 
 namespace quad {
@@ -30,6 +30,15 @@ struct RelaxationOptions {
   /// the others move; within one edge of it, the inverted quads on the
   /// shared data's layouts went 48 -> 9 (docs/BENCHMARKS.md).
   double anchor_reach = 1.0;
+  /// Then up to this many rounds over every point, corners below
+  /// smoothing_target penalized, a move also kept only if the lowest corner
+  /// round the point does not fall (so the least scaled Jacobian cannot, and
+  /// no quad inverts). It lifts the mean scaled Jacobian where the
+  /// parametrization leaves quads sheared far from any poor one: on the
+  /// make-layout templates 0.86-0.94 -> 0.89-0.95 by the independent check
+  /// (0.9 as the target: 0.005-0.01 less; docs/BENCHMARKS.md).
+  int smoothing_rounds = 10;
+  double smoothing_target = 0.95;
 };
 
 /// The surface made of `mesh`'s faces whose entry in `face_in_surface` is
@@ -42,13 +51,17 @@ public:
   SurfaceProjection& operator=(const SurfaceProjection&) = delete;
   struct Projection {
     Eigen::Vector3d position;  ///< the closest surface point
-    Eigen::Vector3d normal;    ///< there, interpolated from the angle-weighted vertex normals of its face
-    int face = -1;             ///< that face of the mesh
+    /// The normal at `position`, interpolated from the angle-weighted vertex
+    /// normals (over the faces in the surface) of its face.
+    Eigen::Vector3d normal;
+    int face = -1;  ///< that face of the mesh
   };
+  /// The closest point of the surface to p.
   Projection project(const Eigen::Vector3d& p) const;
-  /// The same, the search started from `near`, the projection of a point
-  /// close to p: the tree is pruned by its distance from the start (the
-  /// relaxation's small moves take half the time).
+  /// The same, the search started from `near`, this surface's projection of
+  /// a point close to p: the tree is pruned by the distance to it from the
+  /// start. Where p is equally close to two faces (over their common edge)
+  /// either may come back, whichever the search meets first.
   Projection project(const Eigen::Vector3d& p, const Projection& near) const;
 
 private:
