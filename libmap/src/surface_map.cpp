@@ -513,6 +513,34 @@ VertexStars vertex_stars(const embed::RefinableMesh& source, const VertexMap& ma
   return stars;
 }
 
+/// Points for moving v's image to: from its position on the way to the mean
+/// of its neighbours' images (a neighbour listed twice counts twice), at
+/// each of `steps`; then round it in the tangent plane of its face, eight
+/// at each of `radii` times their mean distance. None without neighbours.
+std::vector<Eigen::Vector3d> points_round(const embed::RefinableMesh& target, const VertexMap& map, int v,
+                                          const std::vector<int>& neighbours, std::initializer_list<double> steps,
+                                          std::initializer_list<double> radii) {
+  if (neighbours.empty()) return {};
+  const Eigen::Vector3d from = position(target, map.image[v]);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  double spacing = 0;
+  for (int w : neighbours) {
+    const Eigen::Vector3d p = position(target, map.image[w]);
+    mean += p;
+    spacing += (p - from).norm();
+  }
+  mean /= static_cast<double>(neighbours.size());
+  spacing /= static_cast<double>(neighbours.size());
+  std::vector<Eigen::Vector3d> points;
+  for (double step : steps) points.push_back(from + step * (mean - from));
+  const Eigen::Vector3d normal = target.face_area_normal(map.image[v].face).normalized();
+  const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+  for (double radius : radii)
+    for (int k = 0; k < 8; ++k)
+      points.push_back(from + radius * spacing * (std::cos(k * EIGEN_PI / 4) * t1 + std::sin(k * EIGEN_PI / 4) * t2));
+  return points;
+}
+
 }  // namespace
 
 int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, const embed::RefinableMesh& target,
@@ -580,28 +608,12 @@ int untangle_vertex_map(const embed::RefinableMesh& source, VertexMap& map, cons
       // round it in the tangent plane, at fractions of their mean distance;
       // and just across the far edge of each flipped triangle (its foot on
       // that edge's line, and past it).
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      double spacing = 0;
-      int count = 0;
+      std::vector<int> neighbours;  // each once per triangle of v's
       for (int f : faces_at[v])
         for (int w : source.face_vertices(f))
-          if (w != v && map.image[w].face >= 0) {
-            const Eigen::Vector3d p = position(target, map.image[w]);
-            mean += p;
-            spacing += (p - from).norm();
-            ++count;
-          }
-      std::vector<Eigen::Vector3d> tries;
-      if (count > 0) {
-        mean /= count;
-        spacing /= count;
-        for (double step : {1.5, 1.0, 0.75, 0.5, 0.25, 0.125}) tries.push_back(from + step * (mean - from));
-        const Eigen::Vector3d normal = target.face_area_normal(map.image[v].face).normalized();
-        const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
-        for (double radius : {0.1, 0.3, 0.6})
-          for (int k = 0; k < 8; ++k)
-            tries.push_back(from + radius * spacing * (std::cos(k * EIGEN_PI / 4) * t1 + std::sin(k * EIGEN_PI / 4) * t2));
-      }
+          if (w != v && map.image[w].face >= 0) neighbours.push_back(w);
+      std::vector<Eigen::Vector3d> tries =
+          points_round(target, map, v, neighbours, {1.5, 1.0, 0.75, 0.5, 0.25, 0.125}, {0.1, 0.3, 0.6});
       for (int f : faces_at[v]) {
         if (!is_flipped(f)) continue;
         const auto fv = source.face_vertices(f);
@@ -695,27 +707,9 @@ int unfold_vertex_map(const embed::RefinableMesh& source, VertexMap& map, const 
     for (int v : vertices) l.bad += folded(v);
     return l;
   };
-  // Where a vertex may go: on the way to the mean of its ring's images, and
-  // round it in the tangent plane.
-  auto tries_for = [&](int v) {
-    const Eigen::Vector3d from = position(target, map.image[v]);
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    double spacing = 0;
-    for (int w : ring[v]) {
-      mean += position(target, map.image[w]);
-      spacing += (position(target, map.image[w]) - from).norm();
-    }
-    mean /= static_cast<double>(ring[v].size());
-    spacing /= static_cast<double>(ring[v].size());
-    std::vector<Eigen::Vector3d> tries{from};
-    for (double step : {1.0, 0.75, 0.5, 0.25}) tries.push_back(from + step * (mean - from));
-    const Eigen::Vector3d normal = target.face_area_normal(map.image[v].face).normalized();
-    const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
-    for (double radius : {0.2, 0.5})
-      for (int k = 0; k < 8; ++k)
-        tries.push_back(from + radius * spacing * (std::cos(k * EIGEN_PI / 4) * t1 + std::sin(k * EIGEN_PI / 4) * t2));
-    return tries;
-  };
+  // Where a vertex may go: where it is (so that of a pair one may stay), on
+  // the way to the mean of its ring's images, and round it in the tangent plane.
+  auto tries_for = [&](int v) { return points_round(target, map, v, ring[v], {0.0, 1.0, 0.75, 0.5, 0.25}, {0.2, 0.5}); };
   int moves = 0;
   // A pair tries 21 x 21 points, each judged on some 20 stars: a map
   // folded in thousands of places would take minutes, and is the

@@ -165,28 +165,22 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
     std::fill(stayed_at.begin(), stayed_at.end(), -1);
     for (int round = 0; round < rounds; ++round) {
       std::vector<char> active(num_points, everywhere ? 1 : 0);
-      for (size_t q = 0; q < mesh.quads.size() && !everywhere; ++q)
-        if (quality[q] < options.poor_quality)
-          for (int v : mesh.quads[q]) active[v] = 1;
-      for (int ring = 0; ring < options.rings && !everywhere; ++ring) {
-        std::vector<char> grown = active;
-        for (int v = 0; v < num_points; ++v)
-          if (active[v])
-            for (int w : neighbours[v]) grown[w] = 1;
-        active = std::move(grown);
+      if (!everywhere) {
+        for (size_t q = 0; q < mesh.quads.size(); ++q)
+          if (quality[q] < options.poor_quality)
+            for (int v : mesh.quads[q]) active[v] = 1;
+        for (int ring = 0; ring < options.rings; ++ring) {
+          std::vector<char> grown = active;
+          for (int v = 0; v < num_points; ++v)
+            if (active[v])
+              for (int w : neighbours[v]) grown[w] = 1;
+          active = std::move(grown);
+        }
       }
       int moves = 0;
       for (int v = 0; v < num_points; ++v) {
         const bool stays = hold[v] == Hold::Pinned || (hold[v] == Hold::Anchored && !(reach[v] > 0));
         if (!active[v] || stays || unchanged_since_stayed(v)) continue;
-        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-        double spacing = 0;
-        for (int w : neighbours[v]) {
-          mean += mesh.points[w];
-          spacing += (mesh.points[w] - mesh.points[v]).norm();
-        }
-        mean /= static_cast<double>(neighbours[v].size());
-        spacing /= static_cast<double>(neighbours[v].size());
         const Eigen::Vector3d old_point = mesh.points[v], old_normal = mesh.point_normals[v];
         struct Trial {
           SurfaceProjection::Projection onto;
@@ -214,6 +208,14 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
           stayed_at[v] = moves_made;
           continue;
         }
+        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+        double spacing = 0;
+        for (int w : neighbours[v]) {
+          mean += mesh.points[w];
+          spacing += (mesh.points[w] - old_point).norm();
+        }
+        mean /= static_cast<double>(neighbours[v].size());
+        spacing /= static_cast<double>(neighbours[v].size());
         // Candidates: towards the neighbours' mean, and down the penalty's
         // gradient in the tangent plane (central differences).
         Eigen::Vector3d to_mean = mean - old_point;
