@@ -10,7 +10,9 @@
 # farthest points on shared real shapes, the penguin control mesh.
 #
 # usage: scripts/compare-quads.sh [BIN_DIR] [OUT_DIR]   (defaults: build/bin, build/compare-quads)
-# Prints one line per case and model: quads, inverted, min / mean / 5th percentile scaled Jacobian, seconds.
+# Prints one line per case and model: quads, inverted, min / mean / 5th percentile scaled Jacobian,
+# median / 90th percentile aspect ratio (scripts/bench/aspect_ratio.py: longer over shorter pair of
+# opposite edges, which the scaled Jacobian does not see), seconds.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${1:-build/bin}
@@ -27,8 +29,9 @@ fi
 py="$venv/bin/python"
 mkdir -p "$out"
 
-quality() {  # OBJ TARGET -> "quads inverted min mean p05"
-  "$py" "$check" "$1" "$2" | "$py" -c 'import json,sys; d=json.load(sys.stdin); print(d["quads"], d["inverted_quads"], "%.3f %.3f %.3f" % (d["min_sj"], d["mean_sj"], d["p05_sj"]))'
+quality() {  # OBJ TARGET -> "quads inverted min mean p05 aspect_p50 aspect_p90"
+  echo "$("$py" "$check" "$1" "$2" | "$py" -c 'import json,sys; d=json.load(sys.stdin); print(d["quads"], d["inverted_quads"], "%.3f %.3f %.3f" % (d["min_sj"], d["mean_sj"], d["p05_sj"]))')" \
+    "$("$py" scripts/bench/aspect_ratio.py "$1")"
 }
 
 run_case() {  # NAME TARGET quadmesh-args...
@@ -57,7 +60,7 @@ run_case() {  # NAME TARGET quadmesh-args...
   printf '%-28s %-14s %s %s\n' "$name" instant-meshes "$(quality "$out/$name-im.obj" "$target")" "$im_seconds"
 }
 
-echo "case                         method         quads inverted min_sj mean_sj p05_sj seconds"
+echo "case                         method         quads inverted min_sj mean_sj p05_sj aspect_p50 aspect_p90 seconds"
 syn=$data/synthetic
 for s in sphere_f5120_fps_s1 sphere_f1280_canonical_s0 sphere_f500_random_s5 bumpy_f5120_canonical_s0 \
          bumpy_f20480_fps_s3 ellipsoid_f2000_canonical_s0 ellipsoid_f8000_random_s2 \

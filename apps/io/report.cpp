@@ -169,6 +169,8 @@ Json quadmesh_report(const EmbeddingCli& cli, const embed::ProblemOptions& optio
                  {"min_scaled_jacobian", quality.min_scaled_jacobian},
                  {"mean_scaled_jacobian", quality.mean_scaled_jacobian},
                  {"max_angle_deviation_deg", quality.max_angle_deviation_deg},
+                 {"median_aspect_ratio", quality.median_aspect_ratio},
+                 {"p90_aspect_ratio", quality.p90_aspect_ratio},
                  {"flipped_quads", quality.flipped_quads},
                  {"degenerate_quads", quality.degenerate_quads},
                  {"hausdorff_relative", quality.hausdorff_relative},

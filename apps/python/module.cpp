@@ -343,6 +343,8 @@ nb::dict quadmesh_call(const Mesh& layout, const Mesh& target, const Settings& s
   q["min_scaled_jacobian"] = quality.min_scaled_jacobian;
   q["mean_scaled_jacobian"] = quality.mean_scaled_jacobian;
   q["max_angle_deviation_deg"] = quality.max_angle_deviation_deg;
+  q["median_aspect_ratio"] = quality.median_aspect_ratio;
+  q["p90_aspect_ratio"] = quality.p90_aspect_ratio;
   q["flipped_quads"] = quality.flipped_quads;
   q["degenerate_quads"] = quality.degenerate_quads;
   q["hausdorff_relative"] = quality.hausdorff_relative;

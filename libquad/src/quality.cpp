@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <unordered_map>
 
@@ -61,6 +62,18 @@ std::vector<double> scaled_jacobians(const QuadMesh& mesh) {
   return result;
 }
 
+std::vector<double> aspect_ratios(const QuadMesh& mesh) {
+  std::vector<double> result;
+  result.reserve(mesh.quads.size());
+  for (const auto& quad : mesh.quads) {
+    double pair[2] = {0, 0};
+    for (int k = 0; k < 4; ++k) pair[k % 2] += (mesh.points[quad[(k + 1) % 4]] - mesh.points[quad[k]]).norm();
+    const double shorter = std::min(pair[0], pair[1]), longer = std::max(pair[0], pair[1]);
+    result.push_back(shorter > 0 ? longer / shorter : std::numeric_limits<double>::infinity());
+  }
+  return result;
+}
+
 QuadSurface quad_surface(const embed::RefinableMesh& refined_target, const std::vector<int>& refined_face_patch) {
   QuadSurface surface{refined_target, refined_face_patch};
   if (std::all_of(refined_face_patch.begin(), refined_face_patch.end(), [](int p) { return p >= 0; })) {
@@ -91,6 +104,15 @@ QuadQuality measure_quality(const QuadMesh& mesh, int patch_count, const embed::
   double sum = 0;
   for (double j : jacobians) sum += j;
   q.mean_scaled_jacobian = jacobians.empty() ? 0 : sum / jacobians.size();
+  std::vector<double> aspects = aspect_ratios(mesh);
+  auto percentile = [&](double fraction) {  // nearest rank
+    if (aspects.empty()) return 0.0;
+    const size_t rank = static_cast<size_t>(std::ceil(fraction * aspects.size())) - 1;
+    std::nth_element(aspects.begin(), aspects.begin() + rank, aspects.end());
+    return aspects[rank];
+  };
+  q.median_aspect_ratio = percentile(0.5);
+  q.p90_aspect_ratio = percentile(0.9);
   for (size_t i = 0; i < mesh.quads.size(); ++i) {
     const auto& quad = mesh.quads[i];
     bool degenerate = false;

@@ -26,7 +26,8 @@ def test_matches_the_report_of_the_command_line(tmp_path, hand_quads):
     q = hand_quads.quality
     for key in ("quad_count", "patch_count", "flipped_quads", "degenerate_quads", "boundary_vertices", "vertices"):
         assert q[key] == report[key], key
-    for key in ("min_scaled_jacobian", "mean_scaled_jacobian", "max_angle_deviation_deg", "hausdorff_relative"):
+    for key in ("min_scaled_jacobian", "mean_scaled_jacobian", "max_angle_deviation_deg", "median_aspect_ratio",
+                "p90_aspect_ratio", "hausdorff_relative"):
         assert q[key] == pytest.approx(report[key], rel=1e-9), key
     assert q["irregular_vertices"] == report["irregular_vertices"]
     assert list(q) == list(report)[1:list(report).index("vertices") + 1]  # same keys, same order

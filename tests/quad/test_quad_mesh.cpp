@@ -18,6 +18,7 @@
 #include <CGAL/Simple_cartesian.h>
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <map>
 #include <set>
 #include <tuple>
@@ -400,6 +401,26 @@ TEST_CASE("make_quad_mesh: disk layout on a disk mesh is the grid itself", "[qua
   const auto quality = quad::measure_quality(r.mesh, 4, e.network.mesh, e.network.face_patch);
   REQUIRE(quality.min_scaled_jacobian == Approx(1).margin(1e-9));
   REQUIRE(quality.max_angle_deviation_deg == Approx(0).margin(1e-6));
+  REQUIRE(quality.median_aspect_ratio == Approx(1).margin(1e-9));
+  REQUIRE(quality.p90_aspect_ratio == Approx(1).margin(1e-9));
+}
+
+TEST_CASE("aspect_ratios: longer over shorter pair of opposite edges, blind to shear", "[quad]") {
+  quad::QuadMesh m;
+  // A 3 x 1 rectangle, a rhombus of side 1 (60 degrees), a trapezoid with
+  // bottom 4, top 2 and slanted sides sqrt(1 + 1) = sqrt(2), and a quad
+  // with a collapsed pair.
+  m.points = {{0, 0, 0}, {3, 0, 0}, {3, 1, 0}, {0, 1, 0},
+              {0, 0, 0}, {1, 0, 0}, {1.5, std::sqrt(0.75), 0}, {0.5, std::sqrt(0.75), 0},
+              {0, 0, 0}, {4, 0, 0}, {3, 1, 0}, {1, 1, 0},
+              {0, 0, 0}, {1, 0, 0}, {1, 0, 0}, {0, 0, 0}};
+  m.quads = {{0, 1, 2, 3}, {4, 5, 6, 7}, {8, 9, 10, 11}, {12, 13, 14, 15}};
+  const auto r = quad::aspect_ratios(m);
+  REQUIRE(r.size() == 4);
+  REQUIRE(r[0] == Approx(3));
+  REQUIRE(r[1] == Approx(1));
+  REQUIRE(r[2] == Approx(6 / (2 * std::sqrt(2.0))));
+  REQUIRE(std::isinf(r[3]));
 }
 
 TEST_CASE("make_quad_mesh: no inverted quads with cube, octahedron and icosahedron layouts on three shapes", "[quad]") {

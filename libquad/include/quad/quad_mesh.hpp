@@ -112,6 +112,12 @@ struct QuadQuality {
   double min_scaled_jacobian = 0;
   double mean_scaled_jacobian = 0;
   double max_angle_deviation_deg = 0;  ///< of corner angles from 90 degrees
+  /// A quad's aspect ratio: the longer over the shorter of its two pairs of
+  /// opposite edges (each pair's lengths summed); 1 for a square, also for
+  /// a rhombus (that is the scaled Jacobian's part). Median and 90th
+  /// percentile over the quads.
+  double median_aspect_ratio = 0;
+  double p90_aspect_ratio = 0;
   int flipped_quads = 0;     ///< a corner turns against the surface normal
   int degenerate_quads = 0;  ///< an edge shorter than 1e-12 of the bounding-box diagonal
   /// Two-sided Hausdorff distance between the quad mesh (split into
@@ -131,6 +137,8 @@ std::vector<double> scaled_jacobians(const QuadMesh& mesh);
 /// The same for one quad, and per corner.
 double scaled_jacobian(const QuadMesh& mesh, int quad);
 std::array<double, 4> corner_scaled_jacobians(const QuadMesh& mesh, int quad);
+/// Aspect ratio of each quad (see QuadQuality); infinity where a pair of edges has no length.
+std::vector<double> aspect_ratios(const QuadMesh& mesh);
 
 /// `refined_target` and `refined_face_patch` as in embed::PathNetwork: faces
 /// outside every patch (beyond a disk layout) are not part of the Hausdorff
