@@ -7,6 +7,7 @@
 #include <cmath>
 #include <algorithm>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <iostream>
 #include <stdexcept>
@@ -169,8 +170,8 @@ Json quadmesh_report(const EmbeddingCli& cli, const embed::ProblemOptions& optio
                  {"min_scaled_jacobian", quality.min_scaled_jacobian},
                  {"mean_scaled_jacobian", quality.mean_scaled_jacobian},
                  {"max_angle_deviation_deg", quality.max_angle_deviation_deg},
-                 {"median_aspect_ratio", quality.median_aspect_ratio},
-                 {"p90_aspect_ratio", quality.p90_aspect_ratio},
+                 {"median_aspect_ratio", finite_or_null(quality.median_aspect_ratio)},
+                 {"p90_aspect_ratio", finite_or_null(quality.p90_aspect_ratio)},
                  {"flipped_quads", quality.flipped_quads},
                  {"degenerate_quads", quality.degenerate_quads},
                  {"hausdorff_relative", quality.hausdorff_relative},
@@ -221,7 +222,8 @@ std::string quad_request_summary(const embed::RefinableMesh& target, const quad:
 }
 
 void print_quadmesh_summary(const quad::QuadQuality& quality, const std::vector<double>& jacobians,
-                            const embed::Problem& problem, const std::string& out_dir, bool quiet) {
+                            const quad::QuadMeshResult& quads, const embed::Problem& problem,
+                            const std::string& out_dir, bool quiet) {
   if (!quiet)
     std::cout << "quadmesh: " << quality.quad_count << " quads, " << quality.patch_count
               << " patches, min scaled Jacobian " << quality.min_scaled_jacobian << ", " << quality.flipped_quads
@@ -230,8 +232,21 @@ void print_quadmesh_summary(const quad::QuadQuality& quality, const std::vector<
   if (quality.flipped_quads == 0 && quality.degenerate_quads == 0) return;
   std::string first;
   int listed = 0;
-  for (std::size_t q = 0; q < jacobians.size() && listed < 5; ++q)
-    if (!(jacobians[q] > 0)) first += (listed++ ? ", " : "") + std::to_string(q);
+  std::set<int> faces;  // of the input layout
+  for (std::size_t q = 0; q < jacobians.size(); ++q) {
+    if (jacobians[q] > 0) continue;
+    if (listed < 5) first += (listed++ ? ", " : "") + std::to_string(q);
+    faces.insert(quads.layout.patch_face[quads.mesh.quad_patch[q]]);
+  }
+  std::string in_faces;
+  int named = 0;
+  for (int f : faces) {
+    if (named == 8) {
+      in_faces += " and " + std::to_string(faces.size() - named) + " more";
+      break;
+    }
+    in_faces += (named++ ? ", " : "") + std::to_string(f);
+  }
   const double opposed = embed::opposed_area_fraction_as_used(problem);
   std::ostringstream cause;
   if (opposed > 0.5)
@@ -243,7 +258,7 @@ void print_quadmesh_summary(const quad::QuadQuality& quality, const std::vector<
              "the quads are coarser than the surface's creases";
   std::cerr << "warning: " << quality.flipped_quads << " inverted and " << quality.degenerate_quads
             << " degenerate quads" << (first.empty() ? "" : " (first: quads " + first + " of quads.obj, 0-based)")
-            << "; likely cause: " << cause.str() << '\n';
+            << (in_faces.empty() ? "" : " in layout faces " + in_faces) << "; likely cause: " << cause.str() << '\n';
 }
 
 namespace {

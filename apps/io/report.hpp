@@ -67,11 +67,12 @@ Json quadmesh_report(const EmbeddingCli& cli, const embed::ProblemOptions& optio
 std::string quad_request_summary(const embed::RefinableMesh& target, const quad::QuadMeshOptions& options);
 
 /// `quadmesh`'s last lines: the quality figures (unless `quiet`) and a
-/// warning for inverted or degenerate quads naming the first few and the
-/// likely cause (a layout used against the target's orientation, else the
-/// patches' corners).
+/// warning for inverted or degenerate quads naming the first few, the
+/// input layout's faces they lie in and the likely cause (a layout used
+/// against the target's orientation, else the patches' corners).
 void print_quadmesh_summary(const quad::QuadQuality& quality, const std::vector<double>& jacobians,
-                            const embed::Problem& problem, const std::string& out_dir, bool quiet);
+                            const quad::QuadMeshResult& quads, const embed::Problem& problem,
+                            const std::string& out_dir, bool quiet);
 
 /// One of `crossparam`'s two models: its problem, embedding and path network.
 struct MappedModel {

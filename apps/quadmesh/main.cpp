@@ -181,7 +181,7 @@ int main(int argc, char** argv) {
                          {"total_s", seconds_since(t_start)}};
     apps::write_json(out->file("report.json"), report);
     out->commit();
-    apps::print_quadmesh_summary(quality, jacobians, problem, out_dir, cli.quiet());
+    apps::print_quadmesh_summary(quality, jacobians, quads, problem, out_dir, cli.quiet());
     return embedded.interrupted ? 128 + io::interrupt_signal() : kOk;
   });
 }

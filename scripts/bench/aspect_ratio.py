@@ -30,9 +30,11 @@ def main():
     corners = points[quads]
     edge = [np.linalg.norm(corners[:, (k + 1) % 4] - corners[:, k], axis=1) for k in range(4)]
     pairs = np.stack([edge[0] + edge[2], edge[1] + edge[3]])
-    with np.errstate(divide="ignore"):
-        ratio = pairs.max(axis=0) / pairs.min(axis=0)
-    print("%.2f %.2f" % tuple(np.percentile(ratio, [50, 90])))
+    shorter, longer = pairs.min(axis=0), pairs.max(axis=0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(shorter > 0, longer / shorter, np.inf)
+    # nearest rank, as quadmesh's report.json
+    print("%.2f %.2f" % tuple(np.percentile(ratio, [50, 90], method="inverted_cdf")))
 
 
 if __name__ == "__main__":

@@ -231,6 +231,28 @@ TEST_CASE("quadmesh: inverted quads of a reversed layout are blamed on the orien
   listed >> first;
   REQUIRE(first >= 0);
   REQUIRE(first < report["quad_count"].get<int>());
+  // So are the faces of the layout they lie in: the cube's 6, and the
+  // octahedron's 8, whose triangles are split into 24 patches.
+  auto layout_faces_named = [](const std::string& output) {
+    const auto in = output.find(" in layout faces ");
+    REQUIRE(in != std::string::npos);
+    std::istringstream listed(output.substr(in + 17, output.find(';', in) - in - 17));
+    std::vector<int> faces;
+    for (std::string face; std::getline(listed, face, ',');) faces.push_back(std::stoi(face));
+    return faces;
+  };
+  const auto cube_faces = layout_faces_named(r.output);
+  REQUIRE(!cube_faces.empty());
+  for (int f : cube_faces) REQUIRE((f >= 0 && f < 6));
+  const std::string octahedron = write_obj(dir.file("octahedron.obj"), shapes::octahedron_layout());
+  const auto o = run("--layout " + octahedron + " " + sphere + " --flip-layout --edge-length 0.2 --no-relax --out " +
+                         dir.file("out-octahedron"),
+                     dir);
+  INFO(o.output);
+  REQUIRE(o.exit_code == 0);
+  const auto octahedron_faces = layout_faces_named(o.output);
+  REQUIRE(!octahedron_faces.empty());
+  for (int f : octahedron_faces) REQUIRE((f >= 0 && f < 8));
 }
 
 TEST_CASE("quadmesh: an interrupt after the search aborts and leaves nothing", "[apps][interrupt]") {
