@@ -69,6 +69,28 @@ std::pair<int, int> insert_split_point(embed::PathNetwork& net, const std::vecto
 
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
+/// How far round a split face's centre its centre point may go from the
+/// mesh vertex nearest it, in the regular polygon's circumradii, for a
+/// flatter one: the make-layout templates' inverted quads 51 -> 38 on
+/// compare-quads' 25 cases at 0.1, against 0.25 where the centres' quads
+/// shear (docs/BENCHMARKS.md).
+constexpr double kCentreReach = 0.1;
+
+/// The least cosine between vertex v's normal and the normals of its faces:
+/// 1 where the surface is flat round it, low on a crease or a tip.
+double flatness(const RefinableMesh& mesh, int v) {
+  const Eigen::Vector3d normal = mesh.vertex_normal(v).normalized();
+  double least = 1;
+  const int first = mesh.out_halfedge(v);
+  int h = first;
+  do {
+    if (mesh.face(h) != RefinableMesh::kInvalid)
+      least = std::min(least, normal.dot(mesh.face_area_normal(mesh.face(h)).normalized()));
+    h = mesh.ccw_rotated(h);
+  } while (h != first);
+  return least;
+}
+
 /// The angle from direction `from` to direction `to`, counter-clockwise, in [0, 2 pi).
 double counter_clockwise_angle(double from, double to) {
   const double a = std::fmod(to - from, 2 * M_PI);
@@ -225,11 +247,22 @@ RefinedLayout refine_to_quads(const embed::PathNetwork& input, const std::vector
     if (static_cast<int>(map.vertices.size()) == map.num_boundary)
       throw std::runtime_error("layout face " + std::to_string(f) + " holds no mesh vertex for its centre");
     std::unordered_map<int, Eigen::Vector2d> uv;
-    int best = -1;
+    int nearest = -1;
     for (size_t i = 0; i < map.vertices.size(); ++i) {
       uv[map.vertices[i]] = map.uv[i];
-      if (static_cast<int>(i) >= map.num_boundary && (best < 0 || map.uv[i].norm() < map.uv[best].norm()))
-        best = static_cast<int>(i);
+      if (static_cast<int>(i) >= map.num_boundary && (nearest < 0 || map.uv[i].norm() < map.uv[nearest].norm()))
+        nearest = static_cast<int>(i);
+    }
+    // The centre becomes a valence-m corner of the quad mesh; on a crease
+    // its quads fold however the relaxation moves them (the penguin
+    // template's inverted quads sat round two such centres). So of the
+    // vertices near the polygon's centre, the flattest.
+    int best = nearest;
+    double best_flatness = flatness(net.mesh, map.vertices[nearest]);
+    for (size_t i = map.num_boundary; i < map.vertices.size(); ++i) {
+      if (map.uv[i].norm() > map.uv[nearest].norm() + kCentreReach) continue;
+      const double f = flatness(net.mesh, map.vertices[i]);
+      if (f > best_flatness) best = static_cast<int>(i), best_flatness = f;
     }
     const int centre_vertex = map.vertices[best];
     refined.centre[f] = static_cast<int>(soup.points.size());

@@ -314,6 +314,40 @@ TEST_CASE("make_quad_mesh: triangle layout through the n-gon split", "[quad]") {
   REQUIRE(quality.irregular_valences == std::vector<std::pair<int, int>>{{3, 8}});
 }
 
+TEST_CASE("make_quad_mesh: a split face's centre keeps off a crease through its middle", "[quad]") {
+  // An octahedron layout on a sphere with a sharp ridge along the plane
+  // x = y over the upper half: the Tutte centre of the face between +x, +y
+  // and +z lies on the ridge, where the centre's three quads would fold
+  // over it. The centre is the flattest vertex near there instead: off
+  // the ridge by more than an edge, so that its faces all lie on one side.
+  PolygonSoup target = shapes::icosphere(20);
+  for (auto& p : target.points)
+    if (p.z() > 0) p *= 1 + 0.3 * p.z() * std::max(0.0, 0.35 - std::abs(p.x() - p.y()));
+  const PolygonSoup layout_soup = shapes::octahedron_layout();
+  const Embedded e = embed_greedy_on(target, layout_soup);
+  double edge = 0;
+  for (int k = 0; k < e.embedding->mesh().num_edges(); ++k)
+    edge += e.embedding->mesh().edge_length(k) / e.embedding->mesh().num_edges();
+  quad::QuadMeshOptions options;
+  options.edge_length = 0.1;
+  options.relax = false;  // the centre stays on its vertex
+  const auto r = quad::make_quad_mesh(e.network, options);
+  check_structure(r, e.layout, false);
+  int face = -1;
+  for (auto f : e.layout.faces()) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (auto v : e.layout.fv_range(f)) c += layout_soup.points[v.idx()];
+    if (c.x() > 0 && c.y() > 0 && c.z() > 0) face = f.idx();
+  }
+  REQUIRE(face >= 0);
+  const Eigen::Vector3d centre = r.mesh.points[r.mesh.node_points[r.layout.face_centres[face]]];
+  INFO("centre " << centre.transpose() << ", edge " << edge);
+  REQUIRE(std::abs(centre.x() - centre.y()) / std::sqrt(2.0) > edge);
+  REQUIRE(centre.x() > 0.4);  // still near the face's middle, (0.58, 0.58, 0.58) before the ridge
+  REQUIRE(centre.y() > 0.4);
+  REQUIRE(centre.z() > 0.4);
+}
+
 TEST_CASE("make_quad_mesh: a mixed layout keeps its quads whole and splits only its triangles", "[quad]") {
   // The cube with one face cut into two triangles: 5 quads kept, 2 x 3 quads
   // from the split, T-junctions on the 4 sides the triangles share with quads.
