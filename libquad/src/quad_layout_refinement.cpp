@@ -69,11 +69,11 @@ std::pair<int, int> insert_split_point(embed::PathNetwork& net, const std::vecto
 
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-/// How far round a split face's centre its centre point may go from the
-/// mesh vertex nearest it, in the regular polygon's circumradii, for a
-/// flatter one: the make-layout templates' inverted quads 51 -> 38 on
-/// compare-quads' 25 cases at 0.1, against 0.25 where the centres' quads
-/// shear (docs/BENCHMARKS.md).
+/// How far from the mesh vertex nearest a split face's centre (in the
+/// regular polygon's circumradii) its centre point may go for a flatter
+/// vertex. At 0.1 the inverted quads of compare-quads' 25 cases went
+/// 51 -> 38, all on make-layout templates; at 0.25 the centres' quads
+/// sheared more (docs/BENCHMARKS.md).
 constexpr double kCentreReach = 0.1;
 
 /// The least cosine between vertex v's normal and the normals of its faces:
