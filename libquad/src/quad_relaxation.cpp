@@ -188,8 +188,9 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
           int inverted = 0;    ///< of v's quads
           double lowest = 1;   ///< the lowest corner J of v's quads
         };
-        auto trial = [&](const Eigen::Vector3d& p) {
-          Trial t{surface.project(p, projection[v])};
+        // v at `onto`, one of the surface's points.
+        auto trial_at = [&](const SurfaceProjection::Projection& onto) {
+          Trial t{onto};
           mesh.points[v] = t.onto.position;
           mesh.point_normals[v] = t.onto.normal;
           for (int q : quads_at[v]) {
@@ -201,11 +202,15 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
           }
           return t;
         };
-        const Trial before = trial(old_point);
-        if (before.penalty <= 1e-12) {  // no candidate can be better
+        auto trial = [&](const Eigen::Vector3d& p) { return trial_at(surface.project(p, projection[v])); };
+        auto stay = [&] {
           mesh.points[v] = old_point;
           mesh.point_normals[v] = old_normal;
           stayed_at[v] = moves_made;
+        };
+        const Trial before = trial_at(projection[v]);  // where v was projected last
+        if (before.penalty <= 1e-12) {  // no candidate can be better
+          stay();
           continue;
         }
         Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -238,9 +243,7 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
             best = t;
         }
         if (!best) {
-          mesh.points[v] = old_point;
-          mesh.point_normals[v] = old_normal;
-          stayed_at[v] = moves_made;
+          stay();
           continue;
         }
         projection[v] = best->onto;
