@@ -50,6 +50,13 @@ RefinableMesh::RefinableMesh(const PolygonSoup& soup) {
       out_[f[k]] = hs[k];
     }
     face_halfedge_.push_back(hs[0]);
+    original_face_.push_back(fi);
+    original_faces_.push_back({f[0], f[1], f[2]});
+  }
+  if (soup.corner_normals.size() == 3 * soup.faces.size()) {
+    file_normals_.resize(soup.faces.size());
+    for (std::size_t f = 0; f < soup.faces.size(); ++f)
+      for (int k = 0; k < 3; ++k) file_normals_[f][k] = soup.corner_normals[3 * f + k];
   }
   // Boundary halfedges: link each to the boundary halfedge leaving its head,
   // and make boundary vertices point at their boundary outgoing halfedge.
@@ -130,6 +137,8 @@ int RefinableMesh::split_edge(int e, double t) {
   const int f2 = num_faces(), f3 = f2 + 1;
   face_halfedge_.push_back(g);
   face_halfedge_.push_back(g ^ 1);
+  original_face_.push_back(original_face_[f0]);
+  original_face_.push_back(original_face_[f1]);
 
   auto link = [&](int x, int y, int z, int f) {
     next_[x] = y; next_[y] = z; next_[z] = x;
@@ -177,6 +186,7 @@ void RefinableMesh::undo_split() {
   prev_.resize(to_.size());
   face_.resize(to_.size());
   face_halfedge_.resize(face_halfedge_.size() - 2);
+  original_face_.resize(face_halfedge_.size());
 }
 
 }  // namespace embed

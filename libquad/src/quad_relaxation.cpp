@@ -23,6 +23,17 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<
 
 Eigen::Vector3d vector(const K::Point_3& p) { return {p.x(), p.y(), p.z()}; }
 
+/// Barycentric coordinates of q, a point of triangle abc's plane; nullopt
+/// for a triangle without area.
+std::optional<Eigen::Vector3d> barycentric(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                                           const Eigen::Vector3d& q) {
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  const double area2 = n.squaredNorm();
+  if (!(area2 > 0)) return std::nullopt;
+  const double wa = (c - b).cross(q - b).dot(n) / area2, wb = (a - c).cross(q - c).dot(n) / area2;
+  return Eigen::Vector3d(wa, wb, 1 - wa - wb);
+}
+
 }  // namespace
 
 struct SurfaceProjection::Impl {
@@ -60,6 +71,22 @@ struct SurfaceProjection::Impl {
     }
     for (auto& n : vertex_normals_)
       if (n.norm() > 0) n.normalize();
+    // The target's own normals where its file gives them and they face the
+    // way their face does: a flat-shaded file (one normal per face) says the
+    // surface is those facets, and the independent check measures against
+    // them (the bundled fish: 6 quads inverted by it with the smooth normals,
+    // 0 with these; docs/BENCHMARKS.md).
+    if (mesh.has_file_normals()) {
+      file_normals_usable_.assign(mesh.num_original_faces(), 0);
+      for (int f = 0; f < static_cast<int>(file_normals_usable_.size()); ++f) {
+        const auto& c = mesh.original_face_vertices(f);
+        const Eigen::Vector3d facet =
+            (mesh.position(c[1]) - mesh.position(c[0])).cross(mesh.position(c[2]) - mesh.position(c[0]));
+        bool usable = true;
+        for (const Eigen::Vector3d& n : mesh.file_normals(f)) usable &= n.dot(facet) > 0;
+        file_normals_usable_[f] = usable;
+      }
+    }
   }
 
   SurfaceProjection::Projection project(const Eigen::Vector3d& p, const SurfaceProjection::Projection* near) const {
@@ -72,15 +99,22 @@ struct SurfaceProjection::Impl {
             : tree_.closest_point_and_primitive(query);
     const Eigen::Vector3d q = vector(closest);
     const int f = faces_[primitive - triangles_.begin()];
+    const int original = mesh_.original_face(f);
+    if (!file_normals_usable_.empty() && file_normals_usable_[original]) {
+      const auto& c = mesh_.original_face_vertices(original);
+      const auto& normals = mesh_.file_normals(original);
+      if (const auto w = barycentric(mesh_.position(c[0]), mesh_.position(c[1]), mesh_.position(c[2]), q)) {
+        const Eigen::Vector3d n =
+            (*w)[0] * normals[0].normalized() + (*w)[1] * normals[1].normalized() + (*w)[2] * normals[2].normalized();
+        if (n.norm() > 1e-12) return {q, n.normalized(), f};
+      }
+    }
     const auto v = mesh_.face_vertices(f);
     const Eigen::Vector3d a = mesh_.position(v[0]), b = mesh_.position(v[1]), c = mesh_.position(v[2]);
-    const Eigen::Vector3d n = (b - a).cross(c - a);
-    const double area2 = n.squaredNorm();
-    Eigen::Vector3d normal = n.normalized();
-    if (area2 > 0) {
-      const double wa = (c - b).cross(q - b).dot(n) / area2, wb = (a - c).cross(q - c).dot(n) / area2;
+    Eigen::Vector3d normal = (b - a).cross(c - a).normalized();
+    if (const auto w = barycentric(a, b, c, q)) {
       const Eigen::Vector3d smooth =
-          wa * vertex_normals_[v[0]] + wb * vertex_normals_[v[1]] + (1 - wa - wb) * vertex_normals_[v[2]];
+          (*w)[0] * vertex_normals_[v[0]] + (*w)[1] * vertex_normals_[v[1]] + (*w)[2] * vertex_normals_[v[2]];
       if (smooth.norm() > 1e-12) normal = smooth.normalized();
     }
     return {q, normal, f};
@@ -91,6 +125,7 @@ struct SurfaceProjection::Impl {
   std::vector<int> faces_;                         ///< mesh face of each triangle
   std::vector<int> primitive_of_face_;             ///< the reverse (-1: not in the surface)
   std::vector<Eigen::Vector3d> vertex_normals_;    ///< angle-weighted, unit
+  std::vector<char> file_normals_usable_;          ///< per original face; empty: the file gives none
   Tree tree_;
 };
 

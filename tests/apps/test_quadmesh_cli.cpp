@@ -78,9 +78,8 @@ TEST_CASE("quadmesh: the bundled fish gives a closed quad mesh, its quads kept w
   }
   for (const auto& [e, n] : uses) REQUIRE(n == 2);
   REQUIRE(num_vertices - static_cast<long>(uses.size()) + static_cast<long>(faces.size()) == 2);
-  // The valences against quads.obj itself; the quality figures against
-  // bounds the fish meets today with margin (kraevoy, default edge length:
-  // 32 of 1168 quads inverted, mean scaled Jacobian 0.75, Hausdorff 0.026).
+  // The valences against quads.obj itself; no quad inverted against the
+  // file's normals (one per face); the other figures against bounds.
   std::map<int, int> valence;
   for (const auto& f : faces)
     for (int v : f) ++valence[v];
@@ -89,9 +88,9 @@ TEST_CASE("quadmesh: the bundled fish gives a closed quad mesh, its quads kept w
     if (n != 4) ++irregular[std::to_string(n)];
   REQUIRE(report["irregular_vertices"].get<std::map<std::string, int>>() == irregular);
   REQUIRE(report["degenerate_quads"] == 0);
-  REQUIRE(report["flipped_quads"].get<int>() <= report["quad_count"].get<int>() / 20);
+  REQUIRE(report["flipped_quads"] == 0);
   REQUIRE(report["min_scaled_jacobian"].get<double>() <= report["mean_scaled_jacobian"].get<double>());
-  REQUIRE(report["mean_scaled_jacobian"].get<double>() > 0.5);
+  REQUIRE(report["mean_scaled_jacobian"].get<double>() > 0.85);
   REQUIRE(report["hausdorff_relative"].get<double>() > 0);
   REQUIRE(report["hausdorff_relative"].get<double>() < 0.05);
   REQUIRE(report["smoothing"]["retraced"].get<int>() > 0);

@@ -36,6 +36,56 @@ TEST_CASE("read_polygon_soup: OBJ with every face token form and ignored records
   CHECK(soup.faces[1] == std::vector<int>{0, 1, 3});
   CHECK(soup.faces[2] == std::vector<int>{1, 2, 3});
   CHECK(soup.faces[3] == std::vector<int>{0, 3, 2, 1});
+  CHECK(soup.corner_normals.empty());  // the first two faces name no normals
+}
+
+TEST_CASE("read_polygon_soup: OBJ normals at every corner are kept, in corner order", "[embed][io]") {
+  TempDir dir;
+  // A flat-shaded pair (one normal per face, as the bundled fish), one of
+  // them by a relative index, the other named before its vn record.
+  const std::string p = dir.write("flat.obj",
+                                  "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+                                  "vn 0 0 -1\n"
+                                  "f 1//1 3//1 2//1\n"
+                                  "f 1/1/2 2/1/2 4/1/2\n"
+                                  "vn 0 -2 0\n"
+                                  "f 2//-1 3//1 4//2\n");
+  const PolygonSoup soup = read_polygon_soup(p);
+  REQUIRE(soup.corner_normals.size() == 9);
+  for (int k = 0; k < 3; ++k) CHECK(soup.corner_normals[k] == Eigen::Vector3d(0, 0, -1));
+  for (int k = 3; k < 6; ++k) CHECK(soup.corner_normals[k] == Eigen::Vector3d(0, -2, 0));
+  CHECK(soup.corner_normals[6] == Eigen::Vector3d(0, -2, 0));
+  CHECK(soup.corner_normals[7] == Eigen::Vector3d(0, 0, -1));
+  CHECK(soup.corner_normals[8] == Eigen::Vector3d(0, -2, 0));
+}
+
+TEST_CASE("read_polygon_soup: OBJ normal errors name the line", "[embed][io]") {
+  TempDir dir;
+  const std::string head = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\n";  // lines 1-4
+  SECTION("normal index past the end of the file's normals") {
+    const std::string p = dir.write("a.obj", head + "f 1//1 2//1 3//3\n");
+    CHECK(error_of(p) == p + ": line 5: normal index 3 out of range (file has 1 normals)");
+  }
+  SECTION("negative normal index before the first normal") {
+    const std::string p = dir.write("a.obj", head + "f 1//-2 2//1 3//1\n");
+    CHECK_THAT(error_of(p), Contains("line 5: normal index -2 out of range (1 normals defined before this line)"));
+  }
+  SECTION("normal index zero") {
+    const std::string p = dir.write("a.obj", head + "f 1//1 2//0 3//1\n");
+    CHECK_THAT(error_of(p), Contains("line 5: normal index 0 is invalid"));
+  }
+  SECTION("garbage normal index") {
+    const std::string p = dir.write("a.obj", head + "f 1//1 2//x 3//1\n");
+    CHECK_THAT(error_of(p), Contains("line 5: invalid normal index '2//x'"));
+  }
+  SECTION("normal with two coordinates") {
+    const std::string p = dir.write("a.obj", head + "vn 1 0\nf 1 2 3\n");
+    CHECK_THAT(error_of(p), Contains("line 5: normal 1 needs 3 coordinates"));
+  }
+  SECTION("non-finite normal") {
+    const std::string p = dir.write("a.obj", head + "vn 0 nan 1\nf 1 2 3\n");
+    CHECK(error_of(p) == p + ": line 5: normal 1 has a non-finite coordinate");
+  }
 }
 
 TEST_CASE("read_polygon_soup: OBJ with CRLF line endings and upper-case extension", "[embed][io]") {
@@ -54,7 +104,8 @@ TEST_CASE("read_polygon_soup: OBJ negative indices are relative to the vertices 
                                   "f -3 -2 -1\n"
                                   "v 1 1 0\n"
                                   "f -3/1 -1/1 -2/1\n"
-                                  "f 1 -2//5 4\n");
+                                  "vn 0 0 1\n"
+                                  "f 1 -2//1 4\n");
   const PolygonSoup soup = read_polygon_soup(p);
   REQUIRE(soup.faces.size() == 3);
   CHECK(soup.faces[0] == std::vector<int>{0, 1, 2});

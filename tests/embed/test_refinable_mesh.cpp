@@ -100,3 +100,35 @@ TEST_CASE("RefinableMesh: disk boundary is linked", "[mesh]") {
   REQUIRE(m.is_boundary_vertex(0));
   REQUIRE_FALSE(m.is_boundary_vertex(1 * 4 + 1));
 }
+
+TEST_CASE("RefinableMesh: every face after splits lies in the original face it names", "[mesh]") {
+  PolygonSoup soup = shapes::icosphere(2);
+  for (std::size_t f = 0; f < soup.faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) soup.corner_normals.push_back(Eigen::Vector3d(f, k, 1));
+  RefinableMesh m(soup);
+  REQUIRE(m.has_file_normals());
+  REQUIRE(m.file_normals(5)[2] == Eigen::Vector3d(5, 2, 1));
+  for (int k = 0; k < 40; ++k) m.split_edge((k * 37) % m.num_edges(), k % 2 ? 0.5 : 0.3);
+  REQUIRE(m.num_original_faces() == static_cast<int>(soup.faces.size()));
+  std::set<int> originals;
+  for (int f = 0; f < m.num_faces(); ++f) {
+    const int o = m.original_face(f);
+    originals.insert(o);
+    const auto& c = m.original_face_vertices(o);
+    REQUIRE(std::vector<int>(c.begin(), c.end()) == soup.faces[o]);
+    const Eigen::Vector3d a = soup.points[c[0]], b = soup.points[c[1]], d = soup.points[c[2]];
+    const Eigen::Vector3d n = (b - a).cross(d - a);
+    for (int v : m.face_vertices(f)) {
+      const Eigen::Vector3d p = m.position(v);
+      // In the original triangle's plane, and inside it: all three
+      // sub-triangle areas towards p have the triangle's orientation.
+      REQUIRE(std::abs((p - a).dot(n.normalized())) < 1e-12);
+      REQUIRE((b - p).cross(d - p).dot(n) > -1e-12);
+      REQUIRE((d - p).cross(a - p).dot(n) > -1e-12);
+      REQUIRE((a - p).cross(b - p).dot(n) > -1e-12);
+    }
+  }
+  REQUIRE(originals.size() == soup.faces.size());  // every original face is still covered
+  while (m.num_splits() > 0) m.undo_split();
+  for (int f = 0; f < m.num_faces(); ++f) REQUIRE(m.original_face(f) == f);
+}

@@ -180,7 +180,8 @@ double max_distance_to_target(const quad::QuadMesh& m, const RefinableMesh& targ
 /// nearest triangle). Not the nearest triangle's own normal: on the vulcan
 /// hand one steep triangle's turns 46 degrees from the smooth normal, under
 /// a corner of scaled Jacobian 0.57 by the smooth one.
-int count_inverted_against_target(const quad::QuadMesh& m, const RefinableMesh& refined_target) {
+int count_inverted_against_target(const quad::QuadMesh& m, const RefinableMesh& refined_target,
+                                  const std::vector<Eigen::Vector3d>& file_normals = {}) {
   RefinableMesh target = refined_target;
   while (target.num_splits() > 0) target.undo_split();
   std::vector<Eigen::Vector3d> vertex_normals(target.num_vertices(), Eigen::Vector3d::Zero());
@@ -199,6 +200,12 @@ int count_inverted_against_target(const quad::QuadMesh& m, const RefinableMesh& 
     }
   }
   for (auto& n : vertex_normals) n.normalize();
+  // The normal at corner k of face f: the file's (a soup's corner_normals)
+  // or the angle-weighted vertex normal.
+  auto corner_normal = [&](int f, int k) {
+    return file_normals.empty() ? vertex_normals[target.face_vertices(f)[k]]
+                                : Eigen::Vector3d(file_normals[3 * f + k].normalized());
+  };
   const Tree tree(triangles.begin(), triangles.end());
   int inverted = 0;
   for (const auto& q : m.quads) {
@@ -206,13 +213,14 @@ int count_inverted_against_target(const quad::QuadMesh& m, const RefinableMesh& 
     for (int k = 0; k < 4; ++k) {
       const Eigen::Vector3d& x = m.points[q[k]];
       const auto [nearest, primitive] = tree.closest_point_and_primitive(K::Point_3(x.x(), x.y(), x.z()));
-      const auto v = target.face_vertices(static_cast<int>(primitive - triangles.begin()));
+      const int f = static_cast<int>(primitive - triangles.begin());
+      const auto v = target.face_vertices(f);
       const Eigen::Vector3d a = target.position(v[0]), b = target.position(v[1]), c = target.position(v[2]);
       const Eigen::Vector3d y(nearest.x(), nearest.y(), nearest.z());
       const double area = (b - a).cross(c - a).norm();
       const double wa = area > 0 ? (b - y).cross(c - y).norm() / area : 1.0 / 3,
                    wb = area > 0 ? (c - y).cross(a - y).norm() / area : 1.0 / 3;
-      const Eigen::Vector3d n = wa * vertex_normals[v[0]] + wb * vertex_normals[v[1]] + (1 - wa - wb) * vertex_normals[v[2]];
+      const Eigen::Vector3d n = wa * corner_normal(f, 0) + wb * corner_normal(f, 1) + (1 - wa - wb) * corner_normal(f, 2);
       const Eigen::Vector3d e_next = m.points[q[(k + 1) % 4]] - x, e_prev = m.points[q[(k + 3) % 4]] - x;
       if (!(e_next.cross(e_prev).dot(n) > 0)) bad = true;
     }
@@ -712,4 +720,26 @@ TEST_CASE("make_quad_mesh: the bundled hands, one quad patch per layout face and
     REQUIRE(quality.degenerate_quads == 0);
     REQUIRE(quality.mean_scaled_jacobian > 0.9);
   }
+}
+
+TEST_CASE("make_quad_mesh: the bundled fish, no quad inverted against its file's flat normals", "[quad][example]") {
+  // The fish's file gives one normal per face: its surface is those facets,
+  // which turn by tens of degrees from one to the next at its 844 quads.
+  ProblemOptions options;
+  options.target_path = std::string(LE_SOURCE_DIR) + "/examples/fish/fish.obj";
+  options.layout_path = std::string(LE_SOURCE_DIR) + "/examples/fish/fish_layout.obj";
+  Problem problem = load_problem(options);
+  const std::vector<Eigen::Vector3d> file_normals = problem.target_soup.corner_normals;
+  REQUIRE(file_normals.size() == 3 * problem.target_soup.faces.size());
+  Embedding embedding(problem.layout, std::move(problem.target), problem.landmarks);
+  REQUIRE(embed_greedy(embedding, {GreedyAlgorithm::Kraevoy}).complete);
+  PathNetwork network = make_path_network(embedding);
+  smooth_paths(network);  // as quadmesh does; with the smooth normals, 6 quads invert by this check
+  const auto r = quad::make_quad_mesh(network);
+  check_structure(r, problem.layout, false);
+  REQUIRE(count_inverted_against_target(r.mesh, embedding.mesh(), file_normals) == 0);
+  const auto quality = quad::measure_quality(r.mesh, static_cast<int>(r.layout.patches.size()), network.mesh,
+                                             network.face_patch);
+  REQUIRE(quality.flipped_quads == 0);
+  REQUIRE(quality.mean_scaled_jacobian > 0.85);  // of each quad's least corner
 }

@@ -4,6 +4,7 @@
 // less shears them, and the last rounds bring it back.
 #include "embed/polygon_soup.hpp"
 #include "embed/refinable_mesh.hpp"
+#include "embed/shapes.hpp"
 #include "quad/quad_relaxation.hpp"
 
 #include <catch2/catch.hpp>
@@ -152,5 +153,40 @@ TEST_CASE("relax_quads: the last rounds square sheared quads, the worst corner n
     REQUIRE(*std::min_element(after.begin(), after.end()) >= *std::min_element(before.begin(), before.end()));
     REQUIRE((mesh.points[centre] - Eigen::Vector3d(0.5, 0.5, 0)).norm() < 0.5 * (off - Eigen::Vector3d(0.5, 0.5, 0)).norm());
     REQUIRE(mesh.points[centre].z() == Approx(0).margin(1e-12));
+  }
+}
+
+TEST_CASE("SurfaceProjection: the file's normals where it gives them, also on a refined mesh", "[quad]") {
+  // The octahedron, refined. The file's normal at a corner leans from the
+  // facet's normal towards that corner (unlike the facet's and the smooth
+  // ones), except at face 0, whose normals face against it and are not used.
+  embed::PolygonSoup soup = embed::shapes::octahedron_layout();
+  auto facet_of = [&](int f) {
+    const auto& c = soup.faces[f];
+    return (soup.points[c[1]] - soup.points[c[0]]).cross(soup.points[c[2]] - soup.points[c[0]]).normalized();
+  };
+  for (int f = 0; f < static_cast<int>(soup.faces.size()); ++f)
+    for (int v : soup.faces[f])
+      soup.corner_normals.push_back((f == 0 ? -3.0 : 2.0) * (facet_of(f) + 0.5 * soup.points[v]));
+  embed::RefinableMesh mesh(soup);
+  for (int k = 0; k < 30; ++k) mesh.split_edge((k * 7) % mesh.num_edges(), 0.4);
+  const quad::SurfaceProjection projection(mesh, std::vector<char>(mesh.num_faces(), 1));
+  for (int f = 0; f < static_cast<int>(soup.faces.size()); ++f) {
+    const auto& c = soup.faces[f];
+    for (const Eigen::Vector3d w : {Eigen::Vector3d(0.6, 0.3, 0.1), Eigen::Vector3d(0.2, 0.2, 0.6)}) {
+      INFO("face " << f << ", barycentric " << w.transpose());
+      Eigen::Vector3d on = Eigen::Vector3d::Zero(), file = on;
+      for (int k = 0; k < 3; ++k) {
+        on += w[k] * soup.points[c[k]];
+        file += w[k] * soup.corner_normals[3 * f + k].normalized();
+      }
+      const auto p = projection.project(on + 0.01 * facet_of(f));
+      REQUIRE((p.position - on).norm() < 1e-12);
+      REQUIRE(mesh.original_face(p.face) == f);
+      if (f == 0)  // the refined mesh's own smooth normal, on the facet's side
+        REQUIRE(p.normal.dot(facet_of(f)) > 0.5);
+      else
+        REQUIRE((p.normal - file.normalized()).norm() < 1e-12);
+    }
   }
 }

@@ -12,6 +12,12 @@ namespace embed {
 struct PolygonSoup {
   std::vector<Eigen::Vector3d> points;
   std::vector<std::vector<int>> faces;
+  /// The normals the file gives at the faces' corners (OBJ `vn` records
+  /// named by `f a//n` or `a/t/n`), as written: one per corner, in the order
+  /// of the faces and their corners (corner k of triangle f at 3 f + k).
+  /// Empty unless every corner names one. A flat-shaded file gives one
+  /// normal per face; the quad stage measures its quads against these.
+  std::vector<Eigen::Vector3d> corner_normals;
   std::string source;  ///< file the soup was read from, for messages
 };
 
@@ -19,8 +25,8 @@ struct PolygonSoup {
 /// PLY (ASCII and binary) and STL (ASCII and binary; coincident corners are
 /// merged). The format is chosen by the file extension (case-insensitive).
 ///
-/// - OBJ: `v x y z [...]` and `f` records (`a`, `a/t`, `a//n`, `a/t/n`,
-///   negative = relative indices); all other records are ignored.
+/// - OBJ: `v x y z [...]`, `vn x y z` and `f` records (`a`, `a/t`, `a//n`,
+///   `a/t/n`, negative = relative indices); all other records are ignored.
 /// - OFF: `[ST][C][N][4][n]OFF` headers, counts on the header line or after
 ///   it, `#` comments; values after x y z on a vertex line and after a face's
 ///   indices (colours, normals) are ignored. One record per line.

@@ -71,6 +71,16 @@ public:
   int num_splits() const { return static_cast<int>(splits_.size()); }
   /// Vertices before any split keep indices [0, num_original_vertices()).
   int num_original_vertices() const { return num_vertices() - num_splits(); }
+  /// Faces before any split keep indices [0, num_original_faces()).
+  int num_original_faces() const { return num_faces() - 2 * num_splits(); }
+  /// The face before any split that face f lies in (f itself for those faces).
+  int original_face(int f) const { return original_face_[f]; }
+  /// The corners of a face before any split, as the soup gives them.
+  const std::array<int, 3>& original_face_vertices(int original_face) const { return original_faces_[original_face]; }
+  /// Whether the soup gave normals at its corners (PolygonSoup::corner_normals).
+  bool has_file_normals() const { return !file_normals_.empty(); }
+  /// Those of a face before any split, in the order of original_face_vertices.
+  const std::array<Eigen::Vector3d, 3>& file_normals(int original_face) const { return file_normals_[original_face]; }
   /// The endpoints of the edge whose split created vertex v (v is not original).
   std::array<int, 2> split_endpoints(int v) const {
     const SplitRecord& r = splits_[v - num_original_vertices()];
@@ -88,6 +98,9 @@ private:
   std::vector<int> out_;
   std::vector<int> to_, next_, prev_, face_;
   std::vector<int> face_halfedge_;
+  std::vector<int> original_face_;
+  std::vector<std::array<int, 3>> original_faces_;
+  std::vector<std::array<Eigen::Vector3d, 3>> file_normals_;
   std::vector<SplitRecord> splits_;
 };
 
