@@ -88,13 +88,17 @@ nb::tuple from_soup(const embed::PolygonSoup& soup) {
   return nb::make_tuple(points_array(soup.points), to_numpy(std::move(offsets), {n}), to_numpy(std::move(corners), {m}));
 }
 
+/// A mesh argument: arrays, or a file the core reads as the apps do (so that
+/// what only a file holds, such as its normals, counts as it does there).
 struct Mesh {
   Mesh(Points p, Indices o, Indices c, std::string s)
       : points(std::move(p)), offsets(std::move(o)), corners(std::move(c)), source(std::move(s)) {}
+  explicit Mesh(const std::string& path) : source(path), file(embed::read_polygon_soup(path)) {}
   Points points;
   Indices offsets, corners;
   std::string source;
-  embed::PolygonSoup soup() const { return to_soup(points, offsets, corners, source); }
+  std::optional<embed::PolygonSoup> file;
+  embed::PolygonSoup soup() const { return file ? *file : to_soup(points, offsets, corners, source); }
 };
 
 /// The settings of every embedding call (what EmbeddingCli parses for the apps).
@@ -581,7 +585,8 @@ NB_MODULE(_core, m) {
   nb::exception<embed::InputError>(m, "InputError", PyExc_ValueError);
 
   nb::class_<Mesh>(m, "Mesh")
-      .def(nb::init<Points, Indices, Indices, std::string>());
+      .def(nb::init<Points, Indices, Indices, std::string>())
+      .def(nb::init<const std::string&>());
   nb::class_<Settings>(m, "Settings")
       .def(nb::init<>())
       .def_rw("landmarks_path", &Settings::landmarks_path)

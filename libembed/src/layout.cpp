@@ -95,7 +95,16 @@ PolygonSoup without_valence_two(const PolygonSoup& soup, std::vector<int>& kept)
 
 PolygonSoup reversed(const PolygonSoup& soup) {
   PolygonSoup out = soup;
-  for (auto& f : out.faces) std::reverse(f.begin(), f.end());
+  std::size_t first_corner = 0;
+  for (auto& f : out.faces) {
+    std::reverse(f.begin(), f.end());
+    if (!out.corner_normals.empty()) {  // the corners' normals follow them, turned to the new front
+      const auto begin = out.corner_normals.begin() + first_corner;
+      std::reverse(begin, begin + f.size());
+      for (auto it = begin; it != begin + f.size(); ++it) *it = -*it;
+    }
+    first_corner += f.size();
+  }
   return out;
 }
 

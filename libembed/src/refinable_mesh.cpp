@@ -4,6 +4,8 @@
 
 #include <cassert>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 #include <unordered_map>
 
 namespace embed {
@@ -51,12 +53,21 @@ RefinableMesh::RefinableMesh(const PolygonSoup& soup) {
     }
     face_halfedge_.push_back(hs[0]);
     original_face_.push_back(fi);
-    original_faces_.push_back({f[0], f[1], f[2]});
   }
-  if (soup.corner_normals.size() == 3 * soup.faces.size()) {
-    file_normals_.resize(soup.faces.size());
-    for (std::size_t f = 0; f < soup.faces.size(); ++f)
-      for (int k = 0; k < 3; ++k) file_normals_[f][k] = soup.corner_normals[3 * f + k];
+  if (!soup.corner_normals.empty()) {
+    if (soup.corner_normals.size() != 3 * soup.faces.size())
+      throw std::invalid_argument(soup.source + ": " + std::to_string(soup.corner_normals.size()) +
+                                  " corner normals for " + std::to_string(soup.faces.size()) + " triangles");
+    auto normals = std::make_shared<FileNormals>();
+    normals->corners.reserve(soup.faces.size());
+    normals->normals.reserve(soup.faces.size());
+    for (std::size_t f = 0; f < soup.faces.size(); ++f) {
+      const auto& c = soup.faces[f];
+      normals->corners.push_back({c[0], c[1], c[2]});
+      auto& n = normals->normals.emplace_back();
+      for (int k = 0; k < 3; ++k) n[k] = soup.corner_normals[3 * f + k].normalized();
+    }
+    file_normals_ = std::move(normals);
   }
   // Boundary halfedges: link each to the boundary halfedge leaving its head,
   // and make boundary vertices point at their boundary outgoing halfedge.

@@ -170,6 +170,7 @@ PolygonSoup smooth_deformation(const PolygonSoup& soup, std::uint64_t seed, doub
   }
   PolygonSoup out = soup;
   out.source = soup.source + " deformed (seed " + std::to_string(seed) + ")";
+  out.corner_normals.clear();  // they were the undeformed surface's
   for (auto& p : out.points) {
     Eigen::Vector3d moved = centre + linear * (p - centre);
     for (const auto& b : bumps)

@@ -76,17 +76,33 @@ struct SurfaceProjection::Impl {
     // surface is those facets, and the independent check measures against
     // them (the bundled fish: 6 quads inverted by it with the smooth normals,
     // 0 with these; docs/BENCHMARKS.md).
-    if (mesh.has_file_normals()) {
-      file_normals_usable_.assign(mesh.num_original_faces(), 0);
-      for (int f = 0; f < static_cast<int>(file_normals_usable_.size()); ++f) {
-        const auto& c = mesh.original_face_vertices(f);
+    if (const auto* file = mesh.file_normals()) {
+      const int n = static_cast<int>(file->corners.size());
+      usable_.assign(n, 0);
+      for (int f = 0; f < n; ++f) {
+        const auto& c = file->corners[f];
         const Eigen::Vector3d facet =
             (mesh.position(c[1]) - mesh.position(c[0])).cross(mesh.position(c[2]) - mesh.position(c[0]));
-        bool usable = true;
-        for (const Eigen::Vector3d& n : mesh.file_normals(f)) usable &= n.dot(facet) > 0;
-        file_normals_usable_[f] = usable;
+        usable_[f] = std::all_of(file->normals[f].begin(), file->normals[f].end(),
+                                 [&](const Eigen::Vector3d& normal) { return normal.dot(facet) > 0; });
       }
     }
+  }
+
+  /// The file's normal at q on original face f, if usable, interpolated in
+  /// f. On an edge of a flat-shaded file the normal jumps; q then has the
+  /// normal of the face the closest-point search returned, as in the
+  /// independent check (the mean of both faces' normals there gave the fish
+  /// 21 quads that fold against one of them).
+  std::optional<Eigen::Vector3d> file_normal(int f, const Eigen::Vector3d& q) const {
+    if (usable_.empty() || !usable_[f]) return std::nullopt;
+    const auto& c = mesh_.file_normals()->corners[f];
+    const auto& normals = mesh_.file_normals()->normals[f];
+    const auto w = barycentric(mesh_.position(c[0]), mesh_.position(c[1]), mesh_.position(c[2]), q);
+    if (!w) return std::nullopt;
+    const Eigen::Vector3d n = (*w)[0] * normals[0] + (*w)[1] * normals[1] + (*w)[2] * normals[2];
+    if (!(n.norm() > 1e-12)) return std::nullopt;
+    return n.normalized();
   }
 
   SurfaceProjection::Projection project(const Eigen::Vector3d& p, const SurfaceProjection::Projection* near) const {
@@ -99,16 +115,7 @@ struct SurfaceProjection::Impl {
             : tree_.closest_point_and_primitive(query);
     const Eigen::Vector3d q = vector(closest);
     const int f = faces_[primitive - triangles_.begin()];
-    const int original = mesh_.original_face(f);
-    if (!file_normals_usable_.empty() && file_normals_usable_[original]) {
-      const auto& c = mesh_.original_face_vertices(original);
-      const auto& normals = mesh_.file_normals(original);
-      if (const auto w = barycentric(mesh_.position(c[0]), mesh_.position(c[1]), mesh_.position(c[2]), q)) {
-        const Eigen::Vector3d n =
-            (*w)[0] * normals[0].normalized() + (*w)[1] * normals[1].normalized() + (*w)[2] * normals[2].normalized();
-        if (n.norm() > 1e-12) return {q, n.normalized(), f};
-      }
-    }
+    if (const auto normal = file_normal(mesh_.original_face(f), q)) return {q, *normal, f};
     const auto v = mesh_.face_vertices(f);
     const Eigen::Vector3d a = mesh_.position(v[0]), b = mesh_.position(v[1]), c = mesh_.position(v[2]);
     Eigen::Vector3d normal = (b - a).cross(c - a).normalized();
@@ -125,7 +132,7 @@ struct SurfaceProjection::Impl {
   std::vector<int> faces_;                         ///< mesh face of each triangle
   std::vector<int> primitive_of_face_;             ///< the reverse (-1: not in the surface)
   std::vector<Eigen::Vector3d> vertex_normals_;    ///< angle-weighted, unit
-  std::vector<char> file_normals_usable_;          ///< per original face; empty: the file gives none
+  std::vector<char> usable_;                       ///< per original face: its file normals; empty: none
   Tree tree_;
 };
 

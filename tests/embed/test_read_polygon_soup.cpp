@@ -3,6 +3,8 @@
 // and the shared data: test_read_stl_and_files.cpp).
 #include "read_test_util.hpp"
 
+#include "embed/layout.hpp"
+
 // ---------------------------------------------------------------------------
 // OBJ
 
@@ -59,33 +61,38 @@ TEST_CASE("read_polygon_soup: OBJ normals at every corner are kept, in corner or
   CHECK(soup.corner_normals[8] == Eigen::Vector3d(0, -2, 0));
 }
 
-TEST_CASE("read_polygon_soup: OBJ normal errors name the line", "[embed][io]") {
+TEST_CASE("reversed: the corners' normals follow their corners, turned to the new front", "[embed][io]") {
+  PolygonSoup soup;
+  soup.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  soup.faces = {{0, 1, 2}, {1, 3, 2}};
+  for (int k = 0; k < 6; ++k) soup.corner_normals.push_back(Eigen::Vector3d(k, 0, 1));
+  const PolygonSoup r = reversed(soup);
+  CHECK(r.faces[0] == std::vector<int>{2, 1, 0});
+  CHECK(r.faces[1] == std::vector<int>{2, 3, 1});
+  const std::vector<int> from = {2, 1, 0, 5, 4, 3};
+  for (int k = 0; k < 6; ++k) CHECK(r.corner_normals[k] == -soup.corner_normals[from[k]]);
+}
+
+TEST_CASE("read_polygon_soup: OBJ normals with any problem are dropped, the geometry kept", "[embed][io]") {
   TempDir dir;
-  const std::string head = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\n";  // lines 1-4
-  SECTION("normal index past the end of the file's normals") {
-    const std::string p = dir.write("a.obj", head + "f 1//1 2//1 3//3\n");
-    CHECK(error_of(p) == p + ": line 5: normal index 3 out of range (file has 1 normals)");
-  }
-  SECTION("negative normal index before the first normal") {
-    const std::string p = dir.write("a.obj", head + "f 1//-2 2//1 3//1\n");
-    CHECK_THAT(error_of(p), Contains("line 5: normal index -2 out of range (1 normals defined before this line)"));
-  }
-  SECTION("normal index zero") {
-    const std::string p = dir.write("a.obj", head + "f 1//1 2//0 3//1\n");
-    CHECK_THAT(error_of(p), Contains("line 5: normal index 0 is invalid"));
-  }
-  SECTION("garbage normal index") {
-    const std::string p = dir.write("a.obj", head + "f 1//1 2//x 3//1\n");
-    CHECK_THAT(error_of(p), Contains("line 5: invalid normal index '2//x'"));
-  }
-  SECTION("normal with two coordinates") {
-    const std::string p = dir.write("a.obj", head + "vn 1 0\nf 1 2 3\n");
-    CHECK_THAT(error_of(p), Contains("line 5: normal 1 needs 3 coordinates"));
-  }
-  SECTION("non-finite normal") {
-    const std::string p = dir.write("a.obj", head + "vn 0 nan 1\nf 1 2 3\n");
-    CHECK(error_of(p) == p + ": line 5: normal 1 has a non-finite coordinate");
-  }
+  const std::string head = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\n";
+  const std::string faces = GENERATE(as<std::string>{},
+                                     "f 1//1 2//1 3//3\n",         // past the file's normals
+                                     "f 1//-2 2//1 3//1\n",        // before the first normal
+                                     "f 1//1 2//0 3//1\n",         // index 0
+                                     "f 1//1 2//x 3//1\n",         // garbage
+                                     "f 1//1 2// 3//1\n",          // empty field
+                                     "f 1//1 2/1/1/1 3//1\n",      // a fourth field
+                                     "f 1//1 2 3//1\n",            // a corner without one
+                                     "vn 1 0\nf 1//1 2//1 3//1\n",  // a record with two coordinates
+                                     "vn 0 nan 1\nf 1//1 2//1 3//1\n");
+  INFO(faces);
+  const PolygonSoup soup = read_polygon_soup(dir.write("a.obj", head + faces));
+  REQUIRE(soup.faces.size() == 1);
+  CHECK(soup.faces[0] == std::vector<int>{0, 1, 2});
+  CHECK(soup.corner_normals.empty());
+  // The same file with usable normals keeps them.
+  CHECK(read_polygon_soup(dir.write("b.obj", head + "f 1//1 2//1 3//-1\n")).corner_normals.size() == 3);
 }
 
 TEST_CASE("read_polygon_soup: OBJ with CRLF line endings and upper-case extension", "[embed][io]") {
@@ -104,13 +111,13 @@ TEST_CASE("read_polygon_soup: OBJ negative indices are relative to the vertices 
                                   "f -3 -2 -1\n"
                                   "v 1 1 0\n"
                                   "f -3/1 -1/1 -2/1\n"
-                                  "vn 0 0 1\n"
-                                  "f 1 -2//1 4\n");
+                                  "f 1 -2//5 4\n");
   const PolygonSoup soup = read_polygon_soup(p);
   REQUIRE(soup.faces.size() == 3);
   CHECK(soup.faces[0] == std::vector<int>{0, 1, 2});
   CHECK(soup.faces[1] == std::vector<int>{1, 3, 2});
   CHECK(soup.faces[2] == std::vector<int>{0, 2, 3});
+  CHECK(soup.corner_normals.empty());  // -2//5 names a normal the file does not have
 }
 
 TEST_CASE("read_polygon_soup: OBJ faces may refer to vertices defined later", "[embed][io]") {

@@ -104,31 +104,47 @@ TEST_CASE("RefinableMesh: disk boundary is linked", "[mesh]") {
 TEST_CASE("RefinableMesh: every face after splits lies in the original face it names", "[mesh]") {
   PolygonSoup soup = shapes::icosphere(2);
   for (std::size_t f = 0; f < soup.faces.size(); ++f)
-    for (int k = 0; k < 3; ++k) soup.corner_normals.push_back(Eigen::Vector3d(f, k, 1));
+    for (int k = 0; k < 3; ++k) soup.corner_normals.push_back(Eigen::Vector3d(0, k, 2.0 * f + 1));
   RefinableMesh m(soup);
-  REQUIRE(m.has_file_normals());
-  REQUIRE(m.file_normals(5)[2] == Eigen::Vector3d(5, 2, 1));
-  for (int k = 0; k < 40; ++k) m.split_edge((k * 37) % m.num_edges(), k % 2 ? 0.5 : 0.3);
-  REQUIRE(m.num_original_faces() == static_cast<int>(soup.faces.size()));
-  std::set<int> originals;
-  for (int f = 0; f < m.num_faces(); ++f) {
-    const int o = m.original_face(f);
-    originals.insert(o);
-    const auto& c = m.original_face_vertices(o);
-    REQUIRE(std::vector<int>(c.begin(), c.end()) == soup.faces[o]);
-    const Eigen::Vector3d a = soup.points[c[0]], b = soup.points[c[1]], d = soup.points[c[2]];
-    const Eigen::Vector3d n = (b - a).cross(d - a);
-    for (int v : m.face_vertices(f)) {
-      const Eigen::Vector3d p = m.position(v);
-      // In the original triangle's plane, and inside it: all three
-      // sub-triangle areas towards p have the triangle's orientation.
-      REQUIRE(std::abs((p - a).dot(n.normalized())) < 1e-12);
-      REQUIRE((b - p).cross(d - p).dot(n) > -1e-12);
-      REQUIRE((d - p).cross(a - p).dot(n) > -1e-12);
-      REQUIRE((a - p).cross(b - p).dot(n) > -1e-12);
+  REQUIRE(m.file_normals());
+  REQUIRE((m.file_normals()->normals[5][2] - Eigen::Vector3d(0, 2, 11).normalized()).norm() < 1e-15);
+  const RefinableMesh copy = m;
+  REQUIRE(copy.file_normals() == m.file_normals());  // shared, not copied
+
+  auto check_containment = [&] {
+    REQUIRE(m.num_original_faces() == static_cast<int>(soup.faces.size()));
+    std::set<int> originals;
+    for (int f = 0; f < m.num_faces(); ++f) {
+      const int o = m.original_face(f);
+      originals.insert(o);
+      const auto& c = m.file_normals()->corners[o];
+      REQUIRE(std::vector<int>(c.begin(), c.end()) == soup.faces[o]);
+      const Eigen::Vector3d a = soup.points[c[0]], b = soup.points[c[1]], d = soup.points[c[2]];
+      const Eigen::Vector3d n = (b - a).cross(d - a);
+      for (int v : m.face_vertices(f)) {
+        const Eigen::Vector3d p = m.position(v);
+        // In the original triangle's plane, and inside it: the three
+        // triangles towards p have the original's orientation.
+        REQUIRE(std::abs((p - a).dot(n.normalized())) < 1e-12);
+        REQUIRE((b - p).cross(d - p).dot(n) > -1e-12);
+        REQUIRE((d - p).cross(a - p).dot(n) > -1e-12);
+        REQUIRE((a - p).cross(b - p).dot(n) > -1e-12);
+      }
     }
-  }
-  REQUIRE(originals.size() == soup.faces.size());  // every original face is still covered
+    REQUIRE(originals.size() == soup.faces.size());  // every original face is still covered
+  };
+  for (int k = 0; k < 40; ++k) m.split_edge((k * 37) % m.num_edges(), k % 2 ? 0.5 : 0.3);
+  check_containment();
+  // Undo some, split others (the faces' numbers are reused).
+  for (int k = 0; k < 25; ++k) m.undo_split();
+  for (int k = 0; k < 30; ++k) m.split_edge((k * 53 + 11) % m.num_edges(), 0.6);
+  check_containment();
   while (m.num_splits() > 0) m.undo_split();
   for (int f = 0; f < m.num_faces(); ++f) REQUIRE(m.original_face(f) == f);
+}
+
+TEST_CASE("RefinableMesh: corner normals that do not match the triangles are refused", "[mesh]") {
+  PolygonSoup soup = shapes::icosphere(1);
+  soup.corner_normals.assign(3 * soup.faces.size() - 1, Eigen::Vector3d(0, 0, 1));
+  REQUIRE_THROWS_AS(RefinableMesh(soup), std::invalid_argument);
 }

@@ -6,7 +6,7 @@ import trimesh
 
 import layout_embedding as le
 
-from conftest import ROOT, SPHERE, app_report
+from conftest import FISH, ROOT, SPHERE, app_report
 
 # The bundled hand (closed, genus 0) and its 78-quad layout; one thread
 # makes branch-and-bound's result the same in every run, here and in quadmesh.
@@ -90,3 +90,14 @@ def test_valence_two_vertices_are_dropped_unless_kept():
     for q in (dropped, kept):
         assert q.quality["patch_count"] == 6
         assert q.quality["irregular_vertices"] == {"3": 8}
+
+
+def test_a_file_path_counts_the_file_normals_as_the_command_line_does(tmp_path):
+    # The fish's file gives one normal per face; given by path, the module
+    # reads it as quadmesh does and measures against those normals.
+    layout, target = FISH / "fish_layout.obj", FISH / "fish.obj"
+    report = app_report("quadmesh", tmp_path / "cli", "--layout", layout, target, "--algo", "kraevoy")
+    q = le.quadmesh(layout, target, algo="kraevoy").quality
+    for key in ("quad_count", "flipped_quads"):
+        assert q[key] == report[key], key
+    assert q["mean_scaled_jacobian"] == pytest.approx(report["mean_scaled_jacobian"], rel=1e-9)

@@ -52,9 +52,7 @@ def _faces_csr(faces, num_vertices: int, name: str):
 def _mesh(mesh, name: str) -> "_core.Mesh":
     """A mesh argument as the C++ core takes it; `name` appears in messages."""
     if isinstance(mesh, (str, os.PathLike)):
-        path = os.fspath(mesh)
-        v, offsets, corners = _core.read_mesh(path)
-        return _core.Mesh(v, offsets, corners, path)
+        return _core.Mesh(os.fspath(mesh))
     if hasattr(mesh, "vertices") and hasattr(mesh, "faces"):
         vertices, faces = mesh.vertices, mesh.faces
     else:

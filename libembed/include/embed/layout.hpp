@@ -33,7 +33,8 @@ std::vector<Eigen::Vector3d> subdivision_limit_points(const LayoutMesh& layout,
 /// @throw InputError naming the face if that leaves a face fewer than 3 corners.
 PolygonSoup without_valence_two(const PolygonSoup& soup, std::vector<int>& kept);
 
-/// The same polygons with reversed orientation.
+/// The same polygons with reversed orientation (and their corners' normals,
+/// if any, reordered with them and negated).
 PolygonSoup reversed(const PolygonSoup& soup);
 
 }  // namespace embed

@@ -13,10 +13,10 @@ struct PolygonSoup {
   std::vector<Eigen::Vector3d> points;
   std::vector<std::vector<int>> faces;
   /// The normals the file gives at the faces' corners (OBJ `vn` records
-  /// named by `f a//n` or `a/t/n`), as written: one per corner, in the order
-  /// of the faces and their corners (corner k of triangle f at 3 f + k).
-  /// Empty unless every corner names one. A flat-shaded file gives one
-  /// normal per face; the quad stage measures its quads against these.
+  /// named by `f a//n` or `a/t/n`), as written: one per corner, the faces'
+  /// corners one after another (corner k of face f of a triangle soup at
+  /// 3 f + k). Empty unless every corner names a usable one. A flat-shaded
+  /// file gives one normal per face; the quad stage measures against these.
   std::vector<Eigen::Vector3d> corner_normals;
   std::string source;  ///< file the soup was read from, for messages
 };

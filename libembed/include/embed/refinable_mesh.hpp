@@ -9,6 +9,7 @@
 // their input indices; new elements are appended.
 #include <Eigen/Geometry>
 #include <array>
+#include <memory>
 #include <vector>
 
 namespace embed {
@@ -75,12 +76,16 @@ public:
   int num_original_faces() const { return num_faces() - 2 * num_splits(); }
   /// The face before any split that face f lies in (f itself for those faces).
   int original_face(int f) const { return original_face_[f]; }
-  /// The corners of a face before any split, as the soup gives them.
-  const std::array<int, 3>& original_face_vertices(int original_face) const { return original_faces_[original_face]; }
-  /// Whether the soup gave normals at its corners (PolygonSoup::corner_normals).
-  bool has_file_normals() const { return !file_normals_.empty(); }
-  /// Those of a face before any split, in the order of original_face_vertices.
-  const std::array<Eigen::Vector3d, 3>& file_normals(int original_face) const { return file_normals_[original_face]; }
+
+  /// The normals the soup gives at its faces' corners (PolygonSoup::corner_normals),
+  /// made unit (a zero one stays zero), with those faces' corners.
+  struct FileNormals {
+    std::vector<std::array<int, 3>> corners;              ///< per face before any split, as in the soup
+    std::vector<std::array<Eigen::Vector3d, 3>> normals;  ///< in the order of `corners`
+  };
+  /// nullptr if the soup gives none. Shared by copies of the mesh: they never change.
+  const FileNormals* file_normals() const { return file_normals_.get(); }
+
   /// The endpoints of the edge whose split created vertex v (v is not original).
   std::array<int, 2> split_endpoints(int v) const {
     const SplitRecord& r = splits_[v - num_original_vertices()];
@@ -99,8 +104,7 @@ private:
   std::vector<int> to_, next_, prev_, face_;
   std::vector<int> face_halfedge_;
   std::vector<int> original_face_;
-  std::vector<std::array<int, 3>> original_faces_;
-  std::vector<std::array<Eigen::Vector3d, 3>> file_normals_;
+  std::shared_ptr<const FileNormals> file_normals_;
   std::vector<SplitRecord> splits_;
 };
 
