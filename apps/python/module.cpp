@@ -1,6 +1,7 @@
 // layout_embedding._core: the C++ half of the Python module. It runs the
 // pipelines of `embed`, `quadmesh` and `crossparam` by the same library
-// calls as the apps, on meshes handed over as arrays; argument checking and
+// calls as the apps, on meshes handed over as arrays or read here from a
+// path (as the apps read it); argument checking and
 // the Python-facing classes live in layout_embedding/__init__.py.
 #include "io/obj_writer.hpp"
 
@@ -494,11 +495,12 @@ nb::tuple crossparam_call(const Mesh& layout, const Mesh& layout_b, const Mesh& 
   for (int k = 0; k < 2; ++k) {
     const Mesh& target = k == 0 ? a : b;
     const Mesh& model_layout = k == 0 ? layout : layout_b;
-    models[k] = embed_model(model_layout, target, k == 0 ? settings_a : settings_b);
+    const Settings& settings = k == 0 ? settings_a : settings_b;
+    models[k] = embed_model(model_layout, target, settings);
     Embedded& m = *models[k];
     if (!m.result.complete || !embed::has_valid_patches(*m.embedding))
       throw embed::InputError("cannot embed layout '" + model_layout.source + "' into '" + target.source +
-                              "' with " + settings_a.algorithm);
+                              "' with " + settings.algorithm);
     nb::gil_scoped_release release;
     m.network = embed::make_path_network(*m.embedding);
     if (smooth) m.smoothed = quad::smooth_paths(m.network);

@@ -95,6 +95,9 @@ PolygonSoup without_valence_two(const PolygonSoup& soup, std::vector<int>& kept)
 
 PolygonSoup reversed(const PolygonSoup& soup) {
   PolygonSoup out = soup;
+  std::size_t corners = 0;
+  for (const auto& f : out.faces) corners += f.size();
+  if (out.corner_normals.size() != corners) out.corner_normals.clear();  // not one per corner: not kept
   std::size_t first_corner = 0;
   for (auto& f : out.faces) {
     std::reverse(f.begin(), f.end());

@@ -17,7 +17,7 @@ void read_obj(const std::string& path, const std::string& data, PolygonSoup& sou
   // that ignores them would, rather than refusing the geometry.
   bool keep_normals = true;
   std::vector<Eigen::Vector3d> normals;
-  std::vector<long long> corner_normal;  ///< per face corner so far, 0-based (may point forward)
+  std::vector<int> corner_normal;  ///< per face corner so far, 0-based (may point forward)
   auto drop_normals = [&] {
     keep_normals = false;
     normals = {};
@@ -58,7 +58,7 @@ void read_obj(const std::string& path, const std::string& data, PolygonSoup& sou
           refers_forward |= i > defined;
           face.push_back(static_cast<int>(i - 1));
         } else if (i < 0) {
-          if (-i > defined)
+          if (i < -defined)
             fail_line(path, line,
                       "face index " + std::to_string(i) + " out of range (" + std::to_string(defined) +
                           " vertices defined before this line)");
@@ -72,10 +72,10 @@ void read_obj(const std::string& path, const std::string& data, PolygonSoup& sou
         const std::size_t second = slash == std::string_view::npos ? slash : t.find('/', slash + 1);
         long long n = 0;
         if (second == std::string_view::npos || !parse_int(t.substr(second + 1), n) || n == 0 ||
-            -n > static_cast<long long>(normals.size()) || n > INT_MAX)
+            n < -static_cast<long long>(normals.size()) || n > INT_MAX)
           drop_normals();
         else
-          corner_normal.push_back(n > 0 ? n - 1 : static_cast<long long>(normals.size()) + n);
+          corner_normal.push_back(static_cast<int>(n > 0 ? n - 1 : static_cast<long long>(normals.size()) + n));
       }
       if (face.size() < 3)
         fail_line(path, line, "face has " + std::to_string(face.size()) + " vertices (at least 3 needed)");
@@ -93,9 +93,9 @@ void read_obj(const std::string& path, const std::string& data, PolygonSoup& sou
                       " vertices)");
   if (keep_normals && !soup.faces.empty() &&
       std::all_of(corner_normal.begin(), corner_normal.end(),
-                  [&](long long i) { return i < static_cast<long long>(normals.size()); })) {
+                  [&](int i) { return i >= 0 && static_cast<std::size_t>(i) < normals.size(); })) {
     soup.corner_normals.reserve(corner_normal.size());
-    for (long long i : corner_normal) soup.corner_normals.push_back(normals[i]);
+    for (int i : corner_normal) soup.corner_normals.push_back(normals[i]);
   }
 }
 

@@ -165,3 +165,15 @@ TEST_CASE("make_problem: dropped valence-2 vertices skip their landmarks", "[lay
   REQUIRE(kept.layout.n_vertices() == 20);
   REQUIRE(kept.landmarks == per_file_vertex);
 }
+
+TEST_CASE("reversed: the corners' normals follow their corners, turned to the new front", "[embed]") {
+  PolygonSoup soup;
+  soup.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  soup.faces = {{0, 1, 2}, {1, 3, 2}};
+  for (int k = 0; k < 6; ++k) soup.corner_normals.push_back(Eigen::Vector3d(k, 0, 1));
+  const PolygonSoup r = reversed(soup);
+  CHECK(r.faces[0] == std::vector<int>{2, 1, 0});
+  CHECK(r.faces[1] == std::vector<int>{2, 3, 1});
+  const std::vector<int> from = {2, 1, 0, 5, 4, 3};
+  for (int k = 0; k < 6; ++k) CHECK(r.corner_normals[k] == -soup.corner_normals[from[k]]);
+}

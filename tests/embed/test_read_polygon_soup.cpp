@@ -3,8 +3,6 @@
 // and the shared data: test_read_stl_and_files.cpp).
 #include "read_test_util.hpp"
 
-#include "embed/layout.hpp"
-
 // ---------------------------------------------------------------------------
 // OBJ
 
@@ -61,24 +59,13 @@ TEST_CASE("read_polygon_soup: OBJ normals at every corner are kept, in corner or
   CHECK(soup.corner_normals[8] == Eigen::Vector3d(0, -2, 0));
 }
 
-TEST_CASE("reversed: the corners' normals follow their corners, turned to the new front", "[embed][io]") {
-  PolygonSoup soup;
-  soup.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
-  soup.faces = {{0, 1, 2}, {1, 3, 2}};
-  for (int k = 0; k < 6; ++k) soup.corner_normals.push_back(Eigen::Vector3d(k, 0, 1));
-  const PolygonSoup r = reversed(soup);
-  CHECK(r.faces[0] == std::vector<int>{2, 1, 0});
-  CHECK(r.faces[1] == std::vector<int>{2, 3, 1});
-  const std::vector<int> from = {2, 1, 0, 5, 4, 3};
-  for (int k = 0; k < 6; ++k) CHECK(r.corner_normals[k] == -soup.corner_normals[from[k]]);
-}
-
 TEST_CASE("read_polygon_soup: OBJ normals with any problem are dropped, the geometry kept", "[embed][io]") {
   TempDir dir;
   const std::string head = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\n";
   const std::string faces = GENERATE(as<std::string>{},
                                      "f 1//1 2//1 3//3\n",         // past the file's normals
                                      "f 1//-2 2//1 3//1\n",        // before the first normal
+                                     "f 1//-9223372036854775808 2//1 3//1\n",  // the most negative
                                      "f 1//1 2//0 3//1\n",         // index 0
                                      "f 1//1 2//x 3//1\n",         // garbage
                                      "f 1//1 2// 3//1\n",          // empty field

@@ -34,7 +34,7 @@ std::vector<Eigen::Vector3d> subdivision_limit_points(const LayoutMesh& layout,
 PolygonSoup without_valence_two(const PolygonSoup& soup, std::vector<int>& kept);
 
 /// The same polygons with reversed orientation (and their corners' normals,
-/// if any, reordered with them and negated).
+/// if one per corner, reordered with them and negated; otherwise dropped).
 PolygonSoup reversed(const PolygonSoup& soup);
 
 }  // namespace embed

@@ -23,6 +23,7 @@ public:
 
   RefinableMesh() = default;
   /// Builds from a validated triangle soup (manifold, consistently oriented).
+  /// @throw std::invalid_argument if its corner normals are not 3 per triangle
   explicit RefinableMesh(const PolygonSoup& soup);
 
   int num_vertices() const { return static_cast<int>(pos_.size()); }
