@@ -133,6 +133,10 @@ TEST_CASE("read_polygon_soup: OBJ errors name the line", "[embed][io]") {
     const std::string p = dir.write("a.obj", "v 0 0 0\nv 1 0 0\nf -1 -2 -3\nv 0 1 0\n");
     CHECK_THAT(error_of(p), Contains("line 3: face index -3 out of range"));
   }
+  SECTION("the most negative index") {
+    const std::string p = dir.write("a.obj", head + "f -9223372036854775808 1 2\n");
+    CHECK_THAT(error_of(p), Contains("line 6: face index -9223372036854775808 out of range"));
+  }
   SECTION("index zero") {
     const std::string p = dir.write("a.obj", head + "f 0 1 2\n");
     CHECK_THAT(error_of(p), Contains("line 6: face index 0 is invalid"));
