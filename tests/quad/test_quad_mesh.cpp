@@ -179,7 +179,9 @@ double max_distance_to_target(const quad::QuadMesh& m, const RefinableMesh& targ
 /// kind of normal, so both judge a corner alike; CGAL's AABB tree finds the
 /// nearest triangle). Not the nearest triangle's own normal: on the vulcan
 /// hand one steep triangle's turns 46 degrees from the smooth normal, under
-/// a corner of scaled Jacobian 0.57 by the smooth one.
+/// a corner of scaled Jacobian 0.57 by the smooth one. Given the target
+/// file's normals (PolygonSoup::corner_normals), those are interpolated
+/// instead, as quadcheck does with a file's normals.
 int count_inverted_against_target(const quad::QuadMesh& m, const RefinableMesh& refined_target,
                                   const std::vector<Eigen::Vector3d>& file_normals = {}) {
   RefinableMesh target = refined_target;

@@ -15,8 +15,9 @@ struct PolygonSoup {
   /// The normals the file gives at the faces' corners (OBJ `vn` records
   /// named by `f a//n` or `a/t/n`), as written: one per corner, the faces'
   /// corners one after another (corner k of face f of a triangle soup at
-  /// 3 f + k). Empty unless every `vn` record is valid and every corner names one. A flat-shaded
-  /// file gives one normal per face; the quad stage measures against these.
+  /// 3 f + k). Empty unless every `vn` record is valid and every corner
+  /// names one. A flat-shaded file gives one normal per face; the quad
+  /// stage measures against these.
   std::vector<Eigen::Vector3d> corner_normals;
   std::string source;  ///< file the soup was read from, for messages
 };
