@@ -270,10 +270,14 @@ void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::
   SeamlessSettings settings;
   // One plane unit per quad edge, scaled so that the rectangles' total area is the surface's.
   settings.unit_length = std::sqrt(surface_area / rectangle_area);
+  // The split's points are not landmarks: they move where the counts want
+  // them (the centres, cones, stay).
+  for (int v = num_input_vertices; v < num_v; ++v) settings.movable_nodes.push_back(network.landmarks[v]);
   const SeamlessParametrization seamless(patch_mesh, rectangles, settings);
   result.parametrization_energy = {seamless.energy().front(), seamless.energy().back()};
   result.parametrization_iterations = static_cast<int>(seamless.energy().size()) - 1;
   result.uniform_weight_patches = seamless.uniform_weight_patches();
+  result.moved_split_points = seamless.moved_nodes();
   if (!seamless.optimized())
     result.notices.push_back("the parametrization was not optimized: " + std::to_string(seamless.problem().num_variables) +
                              " variables, more than " + std::to_string(settings.max_variables) +
@@ -299,6 +303,15 @@ void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::
   qm.node_points.assign(num_v, -1);
   for (int v = 0; v < num_v; ++v) {
     if (!detail::is_corner(layout, layout.vertex_handle(v))) continue;  // a point on its side, like any other
+    if (v >= num_input_vertices) {  // the split's: where its corner of a patch lies now (a centre stays)
+      for (int f = 0; f < num_f && qm.node_points[v] < 0; ++f)
+        for (int k = 0; k < 4; ++k)
+          if (face_corners[f][k] == v) {
+            qm.node_points[v] = add_point(lift(f, on_side(f, k, 0), nullptr));
+            break;
+          }
+      if (qm.node_points[v] >= 0) continue;
+    }
     SurfacePoint p;
     const int t_v = network.landmarks[v];
     p.position = mesh.position(t_v);

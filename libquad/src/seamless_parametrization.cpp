@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace quad {
 
@@ -122,12 +123,77 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
     }
   }
 
+  // Movable nodes: each occurrence (a break of a patch's loop) with the
+  // polygon's angle there; a node that is a corner of every polygon round it
+  // and round which they turn once gets, per patch, the motion from its
+  // first patch's chart into that patch's, found by crossing the segments
+  // that end at it.
+  std::unordered_map<std::uint64_t, Motion> node_motion;  // (patch, vertex) -> from the owner's chart
+  std::unordered_map<int, int> node_owner;                 // vertex -> its first patch
+  {
+    const std::unordered_set<int> movable(settings.movable_nodes.begin(), settings.movable_nodes.end());
+    struct Occurrence {
+      int patch, segment;  ///< the segment that begins at the node
+    };
+    std::unordered_map<int, std::vector<Occurrence>> occurrences;
+    for (int p = 0; p < num_patches; ++p) {
+      const auto& loop = patch_mesh.boundary[patches_[p].layout_face];
+      for (size_t s = 0; s < segments[p].size(); ++s)
+        if (movable.count(loop[segments[p][s].begin])) occurrences[loop[segments[p][s].begin]].push_back({p, int(s)});
+    }
+    for (const auto& [v, occ] : occurrences) {
+      double turn = 0;
+      bool glued = true, corner_everywhere = true;
+      for (const Occurrence& o : occ) {
+        const auto& segs = segments[o.patch];
+        const int before = (o.segment + static_cast<int>(segs.size()) - 1) % static_cast<int>(segs.size());
+        const Eigen::Vector2d next = segs[o.segment].to - segs[o.segment].from;
+        const Eigen::Vector2d previous = segs[before].from - segs[o.segment].from;
+        double angle = std::atan2(next.x() * previous.y() - next.y() * previous.x(), next.dot(previous));
+        if (angle <= 0) angle += 2 * M_PI;
+        corner_everywhere = corner_everywhere && std::abs(angle - M_PI) > 1e-9;
+        turn += angle;
+        glued = glued && partner_patch[o.patch][o.segment] >= 0 && partner_patch[o.patch][before] >= 0;
+      }
+      std::unordered_map<int, int> seen;
+      for (const Occurrence& o : occ) ++seen[o.patch];
+      const bool once_per_patch = std::all_of(seen.begin(), seen.end(), [](const auto& e) { return e.second == 1; });
+      if (!glued || !corner_everywhere || !once_per_patch || std::abs(turn - 2 * M_PI) > 1e-9) continue;
+      std::unordered_map<int, int> segment_at;  // patch -> its segment beginning at v
+      for (const Occurrence& o : occ) segment_at[o.patch] = o.segment;
+      std::vector<int> queue{occ.front().patch};
+      std::unordered_map<int, Motion> motion{{occ.front().patch, Motion{}}};
+      for (size_t i = 0; i < queue.size(); ++i) {
+        const int p = queue[i];
+        const int s = segment_at.at(p), n = static_cast<int>(segments[p].size());
+        for (int side : {s, (s + n - 1) % n}) {
+          const int q = partner_patch[p][side];
+          if (motion.count(q) || !segment_at.count(q)) continue;
+          motion[q] = transition[p][side].after(motion.at(p));
+          queue.push_back(q);
+        }
+      }
+      if (motion.size() != occ.size()) continue;
+      const Eigen::Vector2d at_owner = segments[occ.front().patch][occ.front().segment].from;
+      bool consistent = true;
+      for (const Occurrence& o : occ)
+        consistent = consistent && (motion.at(o.patch).apply(at_owner) - segments[o.patch][o.segment].from).norm() <=
+                                       1e-9 * (1 + at_owner.norm());
+      if (!consistent) continue;
+      for (const auto& [p, m] : motion) node_motion[directed_edge_key(p, v)] = m;
+      node_owner[v] = occ.front().patch;
+      ++moved_nodes_;
+    }
+  }
+
   // Variables: one per interior vertex, one per vertex inside a glued side
   // (owned by the first patch that meets it; the other sees it through the
-  // transition), none for corners and the sides of a disk layout's boundary.
+  // transition), one per movable node (owned by its first patch), none for
+  // other corners and the sides of a disk layout's boundary.
   struct Owner {
     int variable = -1, patch = -1, side = -1;
   };
+  std::unordered_map<int, int> node_variable;
   std::unordered_map<int, Owner> side_vertex_owner;
   std::vector<std::vector<CornerSource>> sources(num_patches);
   for (int p = 0; p < num_patches; ++p) {
@@ -136,6 +202,16 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
     for (size_t lv = 0; lv < map.vertices.size(); ++lv) {
       CornerSource& source = sources[p][lv];
       const int side = lv < static_cast<size_t>(map.num_boundary) ? loop_segment[p][lv] : -2;
+      if (side == -1 && node_owner.count(map.vertices[lv])) {
+        const int v = map.vertices[lv];
+        if (node_owner.at(v) == p) {  // the first patch of v: patches are visited in order
+          node_variable[v] = problem_.num_variables++;
+          x_.push_back(map.uv[lv]);
+        }
+        const Motion& m = node_motion.at(directed_edge_key(p, v));
+        source = {node_variable.at(v), m.rotation, m.offset};
+        continue;
+      }
       const bool pinned = side == -1 || (side >= 0 && partner_patch[p][side] < 0);
       if (pinned) {
         source.offset = map.uv[lv];

@@ -316,6 +316,7 @@ TEST_CASE("make_quad_mesh: triangle layout through the n-gon split", "[quad]") {
   options.edge_length = 0.15;
   const auto r = quad::make_quad_mesh(e.network, options);
   REQUIRE(r.layout.split_faces == static_cast<int>(e.layout.n_faces()));
+  REQUIRE(r.moved_split_points == 6);  // one per edge of the tetrahedron
   check_structure(r, e.layout, false);
   REQUIRE(r.layout.patches.size() == 12);
   const auto quality = quad::measure_quality(r.mesh, 12, e.network.mesh, e.network.face_patch);
@@ -376,6 +377,7 @@ TEST_CASE("make_quad_mesh: a mixed layout keeps its quads whole and splits only 
     REQUIRE(r.layout.split_faces == 2);
     REQUIRE(r.layout.patches.size() == 5 + 6);
     REQUIRE(r.layout.side_points.size() == 5);  // the diagonal and the four sides
+    REQUIRE(r.moved_split_points == 1);           // the diagonal's: the others are T-junctions
     check_structure(r, e.layout, false);
     REQUIRE(count_inverted_against_target(r.mesh, e.embedding->mesh()) == 0);
     const auto quality = quad::measure_quality(r.mesh, 11, e.network.mesh, e.network.face_patch);
@@ -582,6 +584,97 @@ TEST_CASE("SeamlessParametrization: injective, corners pinned, charts glued acro
     }
   }
   REQUIRE(worst < 1e-9);
+}
+
+namespace {
+
+/// The cube layout with every face cut into four quads (one Catmull-Clark
+/// step of its connectivity), points on the unit sphere: the 8 cube corners
+/// have valence 3, the 12 edge midpoints and 6 face centres valence 4.
+PolygonSoup subdivided_cube_layout() {
+  const PolygonSoup cube = shapes::cube_layout();
+  PolygonSoup soup;
+  soup.source = "subdivided_cube_layout()";
+  soup.points = cube.points;
+  std::map<std::pair<int, int>, int> midpoint;
+  auto point_between = [&](int a, int b) {
+    const auto key = std::minmax(a, b);
+    if (!midpoint.count(key)) {
+      midpoint[key] = static_cast<int>(soup.points.size());
+      soup.points.push_back((cube.points[a] + cube.points[b]).normalized());
+    }
+    return midpoint[key];
+  };
+  for (const auto& f : cube.faces) {
+    const int centre = static_cast<int>(soup.points.size());
+    soup.points.push_back((cube.points[f[0]] + cube.points[f[1]] + cube.points[f[2]] + cube.points[f[3]]).normalized());
+    for (int k = 0; k < 4; ++k)
+      soup.faces.push_back({f[k], point_between(f[k], f[(k + 1) % 4]), centre, point_between(f[(k + 3) % 4], f[k])});
+  }
+  return soup;
+}
+
+}  // namespace
+
+TEST_CASE("SeamlessParametrization: regular corners given as movable leave their vertices, cones stay", "[quad]") {
+  PolygonSoup blob = shapes::icosphere(8);
+  for (auto& p : blob.points) p = p.cwiseProduct(Eigen::Vector3d(1.5, 1.0, 0.8));
+  PolygonSoup layout_soup = subdivided_cube_layout();
+  for (auto& p : layout_soup.points) p = p.cwiseProduct(Eigen::Vector3d(1.5, 1.0, 0.8));
+  const Embedded e = embed_greedy_on(blob, layout_soup);
+  const quad::PatchMesh pm = quad::make_patch_mesh(e.network);
+  constexpr int kSize = 3;  // every side 3 quads: consistent
+  const Eigen::Vector2d corner_uv[4] = {{0, 0}, {kSize, 0}, {kSize, kSize}, {0, kSize}};
+  std::vector<quad::PolygonPatch> rectangles;
+  for (auto f : e.layout.faces()) {
+    quad::PolygonPatch r;
+    r.layout_face = f.idx();
+    for (int k = 0; k < 4; ++k) {
+      r.loop_corner.push_back(pm.corner_index[f.idx()][k]);
+      r.corners.push_back(corner_uv[k]);
+    }
+    rectangles.push_back(r);
+  }
+  quad::SeamlessSettings pinned;
+  pinned.unit_length = 0.25;
+  quad::SeamlessSettings movable = pinned;
+  for (int v = 0; v < static_cast<int>(e.layout.n_vertices()); ++v) movable.movable_nodes.push_back(e.network.landmarks[v]);
+  const quad::SeamlessParametrization held(pm, rectangles, pinned);
+  const quad::SeamlessParametrization param(pm, rectangles, movable);
+
+  REQUIRE(held.moved_nodes() == 0);
+  REQUIRE(param.moved_nodes() == 12 + 6);  // the valence-3 cube corners are cones
+  REQUIRE(param.problem().num_variables == held.problem().num_variables + 18);
+  REQUIRE(quad::count_inverted(param.problem(), param.variables()) == 0);
+  const auto& energy = param.energy();
+  for (size_t i = 1; i < energy.size(); ++i) REQUIRE(energy[i] <= energy[i - 1]);
+  // The same start with more freedom: a lower optimum.
+  REQUIRE(energy.front() == Approx(held.energy().front()).epsilon(1e-12));
+  REQUIRE(energy.back() < held.energy().back());
+
+  // Per layout vertex, the corners of its patches lifted from each chart:
+  // one surface point (the charts agree round a moved node), the cube's
+  // corners exactly on their landmarks, the moved nodes off theirs.
+  std::vector<std::vector<Eigen::Vector3d>> lifted(e.layout.n_vertices());
+  for (auto f : e.layout.faces())
+    for (int k = 0; k < 4; ++k) {
+      const int mesh_vertex = pm.boundary[f.idx()][pm.corner_index[f.idx()][k]];
+      const int layout_vertex = static_cast<int>(
+          std::find(e.network.landmarks.begin(), e.network.landmarks.end(), mesh_vertex) - e.network.landmarks.begin());
+      const auto p = param.lift(f.idx(), corner_uv[k]);
+      REQUIRE(p);
+      lifted[layout_vertex].push_back(p->position);
+    }
+  int moved_off = 0;
+  for (auto v : e.layout.vertices()) {
+    const auto& points = lifted[v.idx()];
+    REQUIRE(points.size() == e.layout.valence(v));
+    for (const auto& p : points) REQUIRE((p - points.front()).norm() < 1e-9);
+    const double off = (points.front() - e.network.mesh.position(e.network.landmarks[v.idx()])).norm();
+    if (e.layout.valence(v) == 3) REQUIRE(off < 1e-12);
+    else moved_off += off > 1e-6;
+  }
+  REQUIRE(moved_off > 0);
 }
 
 TEST_CASE("map_disk: every patch is mapped injectively onto its polygon", "[quad]") {

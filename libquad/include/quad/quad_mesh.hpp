@@ -85,6 +85,9 @@ struct QuadMeshResult {
   /// the end, and its Newton iterations.
   std::array<double, 2> parametrization_energy{};
   int parametrization_iterations = 0;
+  /// Split points that moved in it (those between two split faces; split
+  /// points on a kept quad's side stay, as the centres do).
+  int moved_split_points = 0;
   RelaxationResult relaxation;
   std::vector<std::string> notices;  ///< fallbacks taken, for the user
 };

@@ -54,6 +54,17 @@ struct SeamlessSettings {
   /// dumbbell's 14k quads to the 100-iteration cap (35 s against 9.5 s) for
   /// the same inverted quads, give or take a few.
   DistortionSettings solver{0.9, 0.5, 100, 1e-4, {}};
+  /// Mesh vertices at polygon corners that may move. Where one is a corner
+  /// of every polygon round it and they turn once round it (a regular
+  /// point, such as a split point between two faces split into quads), it
+  /// gets one variable, seen from each patch through the transitions round
+  /// it, like a vertex inside a side; the others (cones, T-junctions, nodes
+  /// not listed) stay pinned. A pinned regular point holds the charts round
+  /// it to a place the counts did not choose: the 5th-95th percentile of
+  /// the split points' quad corners on a template was 23-152 degrees
+  /// instead of 90. Moving T-junctions too left 1-2 quads of the bundled
+  /// fish inverted at four quad counts out of four (docs/BENCHMARKS.md).
+  std::vector<int> movable_nodes;
   /// Larger problems keep the start: a sparse Cholesky factorization of
   /// millions of variables (a target refined far below the quads) takes
   /// gigabytes and minutes.
@@ -102,6 +113,8 @@ public:
   SurfacePoint surface_point(const Location& location) const;
 
   const DistortionProblem& problem() const { return problem_; }
+  /// How many of SeamlessSettings::movable_nodes got a variable (the regular ones).
+  int moved_nodes() const { return moved_nodes_; }
   /// Whether the distortion was minimized (see SeamlessSettings::max_variables).
   bool optimized() const { return optimized_; }
   /// Patches whose start map needed uniform weights (the mean-value map folded).
@@ -138,6 +151,7 @@ private:
   std::vector<Eigen::Vector2d> x_;
   std::vector<double> energy_;
   int uniform_weight_patches_ = 0;
+  int moved_nodes_ = 0;
   bool optimized_ = false;
   std::vector<int> triangle_patch_;
   std::vector<int> triangle_face_;  ///< mesh face of each problem triangle
