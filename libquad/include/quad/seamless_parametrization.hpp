@@ -45,8 +45,11 @@ struct SeamlessSettings {
   /// charts' cones, and twisted the quads there. Each triangle gets the
   /// isometric weight corner_weight exp(-(d / corner_radius)^2)
   /// (DistortionProblem::isometric_weight), d its distance from its patch's
-  /// nearest corner in plane units (docs/BENCHMARKS.md).
-  double corner_weight = 3;
+  /// nearest corner in plane units. 3 was measured before the relaxation
+  /// and the split points moved; now 0.5 leaves 21 inverted quads over
+  /// compare-quads' 25 cases against 3's 28 and 0's 26, with higher means
+  /// and 5th percentiles on most (docs/BENCHMARKS.md).
+  double corner_weight = 0.5;
   double corner_radius = 1.5;
   /// Mostly conformal, half per plane area: on the synthetic and shared
   /// layouts this gave the fewest inverted quads (docs/BENCHMARKS.md). Stop
