@@ -517,14 +517,12 @@ TEST_CASE("make_quad_mesh: no inverted quads with cube, octahedron and icosahedr
   REQUIRE(largest_shift > 0);
 }
 
-TEST_CASE("SeamlessParametrization: injective, corners pinned, charts glued across every layout edge", "[quad]") {
-  PolygonSoup blob = shapes::icosphere(8);
-  for (auto& p : blob.points) p = p.cwiseProduct(Eigen::Vector3d(1.5, 1.0, 0.8));
-  const Embedded e = embed_greedy_on(blob, shapes::cube_layout());
-  const quad::PatchMesh pm = quad::make_patch_mesh(e.network);
-  const auto& layout = e.layout;
-  constexpr int kSize = 5;  // every side 5 quads: consistent on a cube
-  const Eigen::Vector2d corner_uv[4] = {{0, 0}, {kSize, 0}, {kSize, kSize}, {0, kSize}};
+namespace {
+
+/// Every face of a quad layout onto the size x size square, its corners in
+/// the patch mesh's order.
+std::vector<quad::PolygonPatch> square_patches(const LayoutMesh& layout, const quad::PatchMesh& pm, int size) {
+  const Eigen::Vector2d corner_uv[4] = {{0, 0}, {double(size), 0}, {double(size), double(size)}, {0, double(size)}};
   std::vector<quad::PolygonPatch> rectangles;
   for (auto f : layout.faces()) {
     quad::PolygonPatch r;
@@ -535,6 +533,20 @@ TEST_CASE("SeamlessParametrization: injective, corners pinned, charts glued acro
     }
     rectangles.push_back(r);
   }
+  return rectangles;
+}
+
+}  // namespace
+
+TEST_CASE("SeamlessParametrization: injective, corners pinned, charts glued across every layout edge", "[quad]") {
+  PolygonSoup blob = shapes::icosphere(8);
+  for (auto& p : blob.points) p = p.cwiseProduct(Eigen::Vector3d(1.5, 1.0, 0.8));
+  const Embedded e = embed_greedy_on(blob, shapes::cube_layout());
+  const quad::PatchMesh pm = quad::make_patch_mesh(e.network);
+  const auto& layout = e.layout;
+  constexpr int kSize = 5;  // every side 5 quads: consistent on a cube
+  const Eigen::Vector2d corner_uv[4] = {{0, 0}, {kSize, 0}, {kSize, kSize}, {0, kSize}};
+  const std::vector<quad::PolygonPatch> rectangles = square_patches(layout, pm, kSize);
   quad::SeamlessSettings settings;
   settings.unit_length = 0.4;
   const quad::SeamlessParametrization param(pm, rectangles, settings);
@@ -625,16 +637,7 @@ TEST_CASE("SeamlessParametrization: regular corners given as movable leave their
   const quad::PatchMesh pm = quad::make_patch_mesh(e.network);
   constexpr int kSize = 3;  // every side 3 quads: consistent
   const Eigen::Vector2d corner_uv[4] = {{0, 0}, {kSize, 0}, {kSize, kSize}, {0, kSize}};
-  std::vector<quad::PolygonPatch> rectangles;
-  for (auto f : e.layout.faces()) {
-    quad::PolygonPatch r;
-    r.layout_face = f.idx();
-    for (int k = 0; k < 4; ++k) {
-      r.loop_corner.push_back(pm.corner_index[f.idx()][k]);
-      r.corners.push_back(corner_uv[k]);
-    }
-    rectangles.push_back(r);
-  }
+  const std::vector<quad::PolygonPatch> rectangles = square_patches(e.layout, pm, kSize);
   quad::SeamlessSettings pinned;
   pinned.unit_length = 0.25;
   quad::SeamlessSettings movable = pinned;
