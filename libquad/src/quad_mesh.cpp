@@ -270,8 +270,9 @@ void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::
   SeamlessSettings settings;
   // One plane unit per quad edge, scaled so that the rectangles' total area is the surface's.
   settings.unit_length = std::sqrt(surface_area / rectangle_area);
-  // The split's points are not landmarks: they move where the counts want
-  // them (the centres, cones, stay).
+  // The split's points are not landmarks: those between two split faces
+  // move where the counts want them (the parametrization keeps the
+  // centres, cones, and the T-junctions where they are).
   for (int v = num_input_vertices; v < num_v; ++v) settings.movable_nodes.push_back(network.landmarks[v]);
   const SeamlessParametrization seamless(patch_mesh, rectangles, settings);
   result.parametrization_energy = {seamless.energy().front(), seamless.energy().back()};
@@ -303,7 +304,7 @@ void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::
   qm.node_points.assign(num_v, -1);
   for (int v = 0; v < num_v; ++v) {
     if (!detail::is_corner(layout, layout.vertex_handle(v))) continue;  // a point on its side, like any other
-    if (v >= num_input_vertices) {  // the split's: where its corner of a patch lies now (a centre stays)
+    if (v >= num_input_vertices) {  // the split's: where its corner of a patch is now, moved or not
       for (int f = 0; f < num_f && qm.node_points[v] < 0; ++f)
         for (int k = 0; k < 4; ++k)
           if (face_corners[f][k] == v) {

@@ -128,7 +128,7 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
   // and round which they turn once gets, per patch, the motion from its
   // first patch's chart into that patch's, found by crossing the segments
   // that end at it.
-  std::unordered_map<std::uint64_t, Motion> node_motion;  // (patch, vertex) -> from the owner's chart
+  std::unordered_map<std::uint64_t, Motion> node_motion;  // key (patch, vertex) -> from the owner's chart
   std::unordered_map<int, int> node_owner;                 // vertex -> its first patch
   {
     const std::unordered_set<int> movable(settings.movable_nodes.begin(), settings.movable_nodes.end());
