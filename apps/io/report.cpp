@@ -190,7 +190,7 @@ Json quadmesh_report(const EmbeddingCli& cli, const embed::ProblemOptions& optio
   report["parametrization"] = {{"energy_start", quads.parametrization_energy[0]},
                                {"energy_end", quads.parametrization_energy[1]},
                                {"iterations", quads.parametrization_iterations},
-                               {"moved_split_points", quads.moved_split_points}};
+                               {"moved_split_nodes", quads.moved_split_nodes}};
   report["relaxation"] = {{"moves", quads.relaxation.moves},
                           {"inverted_before", quads.relaxation.inverted_before},
                           {"inverted_after", quads.relaxation.inverted_after},

@@ -270,15 +270,16 @@ void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::
   SeamlessSettings settings;
   // One plane unit per quad edge, scaled so that the rectangles' total area is the surface's.
   settings.unit_length = std::sqrt(surface_area / rectangle_area);
-  // The split's points are not landmarks: those between two split faces
-  // move where the counts want them (the parametrization keeps the
-  // centres, cones, and the T-junctions where they are).
+  // The split's points are not landmarks: the regular ones (split points
+  // between two split faces, centres of split quads) move where the counts
+  // want them; the parametrization keeps the other centres, cones, and the
+  // T-junctions where they are.
   for (int v = num_input_vertices; v < num_v; ++v) settings.movable_nodes.push_back(network.landmarks[v]);
   const SeamlessParametrization seamless(patch_mesh, rectangles, settings);
   result.parametrization_energy = {seamless.energy().front(), seamless.energy().back()};
   result.parametrization_iterations = static_cast<int>(seamless.energy().size()) - 1;
   result.uniform_weight_patches = seamless.uniform_weight_patches();
-  result.moved_split_points = seamless.moved_nodes();
+  result.moved_split_nodes = seamless.moved_nodes();
   if (!seamless.optimized())
     result.notices.push_back("the parametrization was not optimized: " + std::to_string(seamless.problem().num_variables) +
                              " variables, more than " + std::to_string(settings.max_variables) +

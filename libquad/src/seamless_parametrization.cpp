@@ -174,11 +174,18 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
         }
       }
       if (motion.size() != occ.size()) continue;
-      const Eigen::Vector2d at_owner = segments[occ.front().patch][occ.front().segment].from;
+      // The crossings the search did not take (the one closing the loop
+      // round the node) must agree too: the charts then fit round it.
       bool consistent = true;
-      for (const Occurrence& o : occ)
-        consistent = consistent && (motion.at(o.patch).apply(at_owner) - segments[o.patch][o.segment].from).norm() <=
-                                       1e-9 * (1 + at_owner.norm());
+      for (const Occurrence& o : occ) {
+        const int n = static_cast<int>(segments[o.patch].size());
+        for (int side : {o.segment, (o.segment + n - 1) % n}) {
+          const Motion crossed = transition[o.patch][side].after(motion.at(o.patch));
+          const Motion& known = motion.at(partner_patch[o.patch][side]);
+          consistent = consistent && (crossed.rotation - known.rotation).norm() <= 1e-9 &&
+                       (crossed.offset - known.offset).norm() <= 1e-9 * (1 + known.offset.norm());
+        }
+      }
       if (!consistent) continue;
       for (const auto& [p, m] : motion) node_motion[directed_edge_key(p, v)] = m;
       node_owner[v] = occ.front().patch;

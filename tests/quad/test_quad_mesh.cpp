@@ -316,7 +316,7 @@ TEST_CASE("make_quad_mesh: triangle layout through the n-gon split", "[quad]") {
   options.edge_length = 0.15;
   const auto r = quad::make_quad_mesh(e.network, options);
   REQUIRE(r.layout.split_faces == static_cast<int>(e.layout.n_faces()));
-  REQUIRE(r.moved_split_points == 6);  // one per edge of the tetrahedron
+  REQUIRE(r.moved_split_nodes == 6);  // a split point per edge of the tetrahedron; the centres are cones
   check_structure(r, e.layout, false);
   REQUIRE(r.layout.patches.size() == 12);
   const auto quality = quad::measure_quality(r.mesh, 12, e.network.mesh, e.network.face_patch);
@@ -377,7 +377,7 @@ TEST_CASE("make_quad_mesh: a mixed layout keeps its quads whole and splits only 
     REQUIRE(r.layout.split_faces == 2);
     REQUIRE(r.layout.patches.size() == 5 + 6);
     REQUIRE(r.layout.side_points.size() == 5);  // the diagonal and the four sides
-    REQUIRE(r.moved_split_points == 1);           // the diagonal's: the others are T-junctions
+    REQUIRE(r.moved_split_nodes == 1);            // the diagonal's split point: the others are T-junctions
     check_structure(r, e.layout, false);
     REQUIRE(count_inverted_against_target(r.mesh, e.embedding->mesh()) == 0);
     const auto quality = quad::measure_quality(r.mesh, 11, e.network.mesh, e.network.face_patch);

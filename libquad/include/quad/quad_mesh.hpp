@@ -85,9 +85,10 @@ struct QuadMeshResult {
   /// the end, and its Newton iterations.
   std::array<double, 2> parametrization_energy{};
   int parametrization_iterations = 0;
-  /// Split points that moved in it (those between two split faces; split
-  /// points on a kept quad's side stay, as the centres do).
-  int moved_split_points = 0;
+  /// Points of the split that moved in it: the regular ones, split points
+  /// between two split faces and centres of split quads. T-junctions on a
+  /// kept quad's side and the centres of other faces (cones) stay.
+  int moved_split_nodes = 0;
   RelaxationResult relaxation;
   std::vector<std::string> notices;  ///< fallbacks taken, for the user
 };
