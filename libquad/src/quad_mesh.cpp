@@ -303,16 +303,15 @@ void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::
     return static_cast<int>(qm.points.size()) - 1;
   };
   qm.node_points.assign(num_v, -1);
+  std::vector<std::pair<int, int>> first_corner(num_v, {-1, -1});  // (patch, corner) of each node
+  for (int f = num_f - 1; f >= 0; --f)
+    for (int k = 3; k >= 0; --k) first_corner[face_corners[f][k]] = {f, k};
   for (int v = 0; v < num_v; ++v) {
     if (!detail::is_corner(layout, layout.vertex_handle(v))) continue;  // a point on its side, like any other
-    if (v >= num_input_vertices) {  // the split's: where its corner of a patch is now, moved or not
-      for (int f = 0; f < num_f && qm.node_points[v] < 0; ++f)
-        for (int k = 0; k < 4; ++k)
-          if (face_corners[f][k] == v) {
-            qm.node_points[v] = add_point(lift(f, on_side(f, k, 0), nullptr));
-            break;
-          }
-      if (qm.node_points[v] >= 0) continue;
+    if (const auto [f, k] = first_corner[v]; v >= num_input_vertices && f >= 0) {
+      // The split's: where its corner of a patch is now, moved or not.
+      qm.node_points[v] = add_point(lift(f, on_side(f, k, 0), nullptr));
+      continue;
     }
     SurfacePoint p;
     const int t_v = network.landmarks[v];

@@ -536,6 +536,32 @@ std::vector<quad::PolygonPatch> square_patches(const LayoutMesh& layout, const q
   return rectangles;
 }
 
+/// The cube layout with every face cut into four quads (one Catmull-Clark
+/// step of its connectivity), points on the unit sphere: the 8 cube corners
+/// have valence 3, the 12 edge midpoints and 6 face centres valence 4.
+PolygonSoup subdivided_cube_layout() {
+  const PolygonSoup cube = shapes::cube_layout();
+  PolygonSoup soup;
+  soup.source = "subdivided_cube_layout()";
+  soup.points = cube.points;
+  std::map<std::pair<int, int>, int> midpoint;
+  auto point_between = [&](int a, int b) {
+    const auto key = std::minmax(a, b);
+    if (!midpoint.count(key)) {
+      midpoint[key] = static_cast<int>(soup.points.size());
+      soup.points.push_back((cube.points[a] + cube.points[b]).normalized());
+    }
+    return midpoint[key];
+  };
+  for (const auto& f : cube.faces) {
+    const int centre = static_cast<int>(soup.points.size());
+    soup.points.push_back((cube.points[f[0]] + cube.points[f[1]] + cube.points[f[2]] + cube.points[f[3]]).normalized());
+    for (int k = 0; k < 4; ++k)
+      soup.faces.push_back({f[k], point_between(f[k], f[(k + 1) % 4]), centre, point_between(f[(k + 3) % 4], f[k])});
+  }
+  return soup;
+}
+
 }  // namespace
 
 TEST_CASE("SeamlessParametrization: injective, corners pinned, charts glued across every layout edge", "[quad]") {
@@ -544,9 +570,9 @@ TEST_CASE("SeamlessParametrization: injective, corners pinned, charts glued acro
   const Embedded e = embed_greedy_on(blob, shapes::cube_layout());
   const quad::PatchMesh pm = quad::make_patch_mesh(e.network);
   const auto& layout = e.layout;
-  constexpr int kSize = 5;  // every side 5 quads: consistent on a cube
-  const Eigen::Vector2d corner_uv[4] = {{0, 0}, {kSize, 0}, {kSize, kSize}, {0, kSize}};
-  const std::vector<quad::PolygonPatch> rectangles = square_patches(layout, pm, kSize);
+  // Every side 5 quads: consistent on a cube.
+  const std::vector<quad::PolygonPatch> rectangles = square_patches(layout, pm, 5);
+  const auto& corner_uv = rectangles.front().corners;  // the same for every patch
   quad::SeamlessSettings settings;
   settings.unit_length = 0.4;
   const quad::SeamlessParametrization param(pm, rectangles, settings);
@@ -598,36 +624,6 @@ TEST_CASE("SeamlessParametrization: injective, corners pinned, charts glued acro
   REQUIRE(worst < 1e-9);
 }
 
-namespace {
-
-/// The cube layout with every face cut into four quads (one Catmull-Clark
-/// step of its connectivity), points on the unit sphere: the 8 cube corners
-/// have valence 3, the 12 edge midpoints and 6 face centres valence 4.
-PolygonSoup subdivided_cube_layout() {
-  const PolygonSoup cube = shapes::cube_layout();
-  PolygonSoup soup;
-  soup.source = "subdivided_cube_layout()";
-  soup.points = cube.points;
-  std::map<std::pair<int, int>, int> midpoint;
-  auto point_between = [&](int a, int b) {
-    const auto key = std::minmax(a, b);
-    if (!midpoint.count(key)) {
-      midpoint[key] = static_cast<int>(soup.points.size());
-      soup.points.push_back((cube.points[a] + cube.points[b]).normalized());
-    }
-    return midpoint[key];
-  };
-  for (const auto& f : cube.faces) {
-    const int centre = static_cast<int>(soup.points.size());
-    soup.points.push_back((cube.points[f[0]] + cube.points[f[1]] + cube.points[f[2]] + cube.points[f[3]]).normalized());
-    for (int k = 0; k < 4; ++k)
-      soup.faces.push_back({f[k], point_between(f[k], f[(k + 1) % 4]), centre, point_between(f[(k + 3) % 4], f[k])});
-  }
-  return soup;
-}
-
-}  // namespace
-
 TEST_CASE("SeamlessParametrization: regular corners given as movable leave their vertices, cones stay", "[quad]") {
   PolygonSoup blob = shapes::icosphere(8);
   for (auto& p : blob.points) p = p.cwiseProduct(Eigen::Vector3d(1.5, 1.0, 0.8));
@@ -635,9 +631,9 @@ TEST_CASE("SeamlessParametrization: regular corners given as movable leave their
   for (auto& p : layout_soup.points) p = p.cwiseProduct(Eigen::Vector3d(1.5, 1.0, 0.8));
   const Embedded e = embed_greedy_on(blob, layout_soup);
   const quad::PatchMesh pm = quad::make_patch_mesh(e.network);
-  constexpr int kSize = 3;  // every side 3 quads: consistent
-  const Eigen::Vector2d corner_uv[4] = {{0, 0}, {kSize, 0}, {kSize, kSize}, {0, kSize}};
-  const std::vector<quad::PolygonPatch> rectangles = square_patches(e.layout, pm, kSize);
+  // Every side 3 quads: consistent.
+  const std::vector<quad::PolygonPatch> rectangles = square_patches(e.layout, pm, 3);
+  const auto& corner_uv = rectangles.front().corners;  // the same for every patch
   quad::SeamlessSettings pinned;
   pinned.unit_length = 0.25;
   quad::SeamlessSettings movable = pinned;
