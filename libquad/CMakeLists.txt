@@ -9,6 +9,7 @@ add_library(quad
   src/piece_counts.cpp
   src/quality.cpp
   src/quad_relaxation.cpp
+  src/quad_untangling.cpp
   src/seamless_parametrization.cpp
   src/distortion_solver.cpp
 )

@@ -196,7 +196,8 @@ Json quadmesh_report(const EmbeddingCli& cli, const embed::ProblemOptions& optio
                           {"inverted_after", quads.relaxation.inverted_after},
                           {"min_scaled_jacobian_before", quads.relaxation.min_scaled_jacobian_before},
                           {"min_scaled_jacobian_after", quads.relaxation.min_scaled_jacobian_after},
-                          {"max_landmark_shift", quads.relaxation.max_anchor_shift}};
+                          {"max_landmark_shift", quads.relaxation.max_anchor_shift},
+                          {"untangled", quads.relaxation.untangled}};
   Json embedding_json = {{"algorithm", cli.algorithm_name()},
                          {"cost", embedded.cost},
                          {"layout_flipped", problem.layout_flipped},

@@ -378,6 +378,7 @@ nb::dict quadmesh_call(const Mesh& layout, const Mesh& target, const Settings& s
   relaxation["min_scaled_jacobian_before"] = quads.relaxation.min_scaled_jacobian_before;
   relaxation["min_scaled_jacobian_after"] = quads.relaxation.min_scaled_jacobian_after;
   relaxation["max_landmark_shift"] = quads.relaxation.max_anchor_shift;
+  relaxation["untangled"] = quads.relaxation.untangled;
   d["relaxation"] = relaxation;
   return d;
 }

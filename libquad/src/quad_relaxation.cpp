@@ -301,6 +301,13 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
     }
   };
   relax_rounds(options.rounds, options.target_quality, false, false);
+  // What single moves left inverted, moves of whole regions may mend; the
+  // smoothing rounds then lift the corners they left just above 0.
+  result.untangled = untangle_quads(mesh, surface, hold);
+  if (result.untangled > 0) {
+    for (int v = 0; v < num_points; ++v) projection[v] = surface.project(mesh.points[v]);
+    quality = scaled_jacobians(mesh);
+  }
   relax_rounds(options.smoothing_rounds, options.smoothing_target, true, true);
   for (int v = 0; v < num_points; ++v)
     if (hold[v] == Hold::Anchored && mean_edge[v] > 0)

@@ -156,6 +156,60 @@ TEST_CASE("relax_quads: the last rounds square sheared quads, the worst corner n
   }
 }
 
+TEST_CASE("untangle_quads: a grid's inner block turned over unfolds, the boundary and a layout vertex stay", "[quad]") {
+  const embed::RefinableMesh square = flat_square();
+  const quad::SurfaceProjection surface(square, std::vector<char>(square.num_faces(), 1));
+  // The 3 x 3 inner points mirrored in x = 0.5.
+  const quad::QuadMesh grid = grid_with_centre_at(0.5, 0.5);
+  quad::QuadMesh folded = grid;
+  for (int j = 1; j < kCells; ++j)
+    for (int i = 1; i < kCells; ++i) folded.points[grid_index(i, j)].x() = 1 - grid.points[grid_index(i, j)].x();
+  const int before = inverted(folded);
+  // The 4 inner cells turn over, the 4 middle cells of the bottom and top
+  // rows twist; those of the left and right columns only stretch.
+  REQUIRE(before == 8);
+  std::vector<quad::Hold> hold(folded.points.size(), quad::Hold::Free);
+  for (int j = 0; j <= kCells; ++j)
+    for (int i = 0; i <= kCells; ++i)
+      if (i == 0 || j == 0 || i == kCells || j == kCells) hold[grid_index(i, j)] = quad::Hold::Pinned;
+  const int centre = grid_index(2, 2);
+  hold[centre] = quad::Hold::Anchored;
+
+  quad::QuadMesh mesh = folded;
+  REQUIRE(quad::untangle_quads(mesh, surface, hold) == before);
+  REQUIRE(inverted(mesh) == 0);
+  for (size_t v = 0; v < mesh.points.size(); ++v) {
+    INFO("point " << v);
+    if (hold[v] != quad::Hold::Free) REQUIRE(mesh.points[v] == folded.points[v]);
+    REQUIRE(mesh.points[v].z() == Approx(0).margin(1e-12));  // on the square
+    REQUIRE(mesh.points[v].x() >= -1e-12);
+    REQUIRE(mesh.points[v].x() <= 1 + 1e-12);
+  }
+  SECTION("a fold the held points force stays as it was") {
+    // The right column pulled past the left one: no place of the free
+    // points unfolds that.
+    quad::QuadMesh forced = folded;
+    for (int j = 1; j < kCells; ++j) forced.points[grid_index(kCells, j)].x() = -0.5;
+    const std::vector<Eigen::Vector3d> held = forced.points;
+    REQUIRE(quad::untangle_quads(forced, surface, hold) == 0);
+    REQUIRE(forced.points == held);
+  }
+  SECTION("nothing inverted, nothing moves") {
+    quad::QuadMesh regular = grid;
+    REQUIRE(quad::untangle_quads(regular, surface, hold) == 0);
+    REQUIRE(regular.points == grid.points);
+  }
+  SECTION("the relaxation does it after its rounds round poor quads (here none), and says so") {
+    quad::QuadMesh relaxed = folded;
+    quad::RelaxationOptions options;
+    options.rounds = 0;
+    const quad::RelaxationResult r = quad::relax_quads(relaxed, surface, hold, options);
+    REQUIRE(r.inverted_before == before);
+    REQUIRE(r.inverted_after == 0);
+    REQUIRE(r.untangled == before);
+  }
+}
+
 TEST_CASE("SurfaceProjection: the file's normals where it gives them, also on a refined mesh", "[quad]") {
   // The octahedron, refined. The file's normal at a corner leans from the
   // facet's normal towards that corner (unlike the facet's and the smooth
@@ -173,7 +227,7 @@ TEST_CASE("SurfaceProjection: the file's normals where it gives them, also on a 
   const quad::SurfaceProjection projection(mesh, std::vector<char>(mesh.num_faces(), 1));
   for (int f = 0; f < static_cast<int>(soup.faces.size()); ++f) {
     const auto& c = soup.faces[f];
-    for (const Eigen::Vector3d w : {Eigen::Vector3d(0.6, 0.3, 0.1), Eigen::Vector3d(0.2, 0.2, 0.6)}) {
+    for (const Eigen::Vector3d& w : {Eigen::Vector3d(0.6, 0.3, 0.1), Eigen::Vector3d(0.2, 0.2, 0.6)}) {
       INFO("face " << f << ", barycentric " << w.transpose());
       Eigen::Vector3d on = Eigen::Vector3d::Zero(), file = on;
       for (int k = 0; k < 3; ++k) {

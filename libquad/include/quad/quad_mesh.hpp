@@ -60,6 +60,7 @@ struct RelaxationResult {
   /// The farthest a layout vertex's point moved off its landmark, in its
   /// mean edge length there (RelaxationOptions::anchor_reach bounds it).
   double max_anchor_shift = 0;
+  int untangled = 0;  ///< inverted quads untangle_quads mended
 };
 
 /// A conforming quad mesh and how it relates to the layout.

@@ -5,8 +5,10 @@
 // shortfall of each corner's scaled Jacobian below a target), and are
 // projected back onto the surface. A move is kept only if it lowers that
 // penalty and inverts no quad that was not inverted; a layout vertex's
-// point stays within a reach of its landmark. Then every point moves so,
-// for squarer quads everywhere, no move lowering the lowest corner round it.
+// point stays within a reach of its landmark. Quads still inverted then
+// are untangled region by region, many points moving together
+// (untangle_quads). Last, every point moves so, for squarer quads
+// everywhere, no move lowering the lowest corner round it.
 #include "quad/quad_mesh.hpp"
 
 #include "embed/refinable_mesh.hpp"
@@ -81,6 +83,26 @@ enum class Hold : char {
   Anchored,  ///< within anchor_reach times its mean edge length at the start of where it started (a layout vertex)
   Pinned,    ///< not at all (the boundary of a disk layout)
 };
+
+struct UntangleOptions {
+  /// The points inside the quads within 1, 2, ... up to this many rings of
+  /// an inverted quad move: the first region that mends is kept.
+  int rings = 3;
+  int outer_iterations = 20;   ///< rounds of: minimize, project onto the surface, adjust eps
+  int inner_iterations = 200;  ///< L-BFGS iterations per round
+};
+
+/// Mends quads that stay inverted (a corner against the surface normal
+/// under it) where moving one point at a time cannot: round each, the free
+/// points inside the quads within a few rings move together in their
+/// tangent planes to the minimum of a regularized untangling energy of
+/// their quads' corners (Garanzha et al. 2021), then onto the surface,
+/// while its eps shrinks. A region changes only if every quad of it comes
+/// out uninverted; of such states the one with the highest lowest corner.
+/// Returns the quads mended.
+/// @throw std::invalid_argument unless `hold` has one entry per point.
+int untangle_quads(QuadMesh& mesh, const SurfaceProjection& surface, const std::vector<Hold>& hold,
+                   const UntangleOptions& options = {});
 
 /// Relaxes `mesh` on `surface`, each point as `hold` says.
 /// @throw std::invalid_argument unless `hold` has one entry per point.
