@@ -301,8 +301,9 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
     }
   };
   relax_rounds(options.rounds, options.target_quality, false, false);
-  // What single moves left inverted, moves of whole regions may mend; the
-  // smoothing rounds then lift the corners they left just above 0.
+  // What single moves left inverted, moves of whole regions may mend. Their
+  // quads come out just above 0; the smoothing rounds after may not lower
+  // a lowest corner, and on the templates did not lift these.
   result.untangled = untangle_quads(mesh, surface, hold);
   if (result.untangled > 0) {
     for (int v = 0; v < num_points; ++v) projection[v] = surface.project(mesh.points[v]);

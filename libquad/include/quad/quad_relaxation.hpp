@@ -93,8 +93,9 @@ struct UntangleOptions {
 };
 
 /// Mends quads that stay inverted (a corner against the surface normal
-/// under it) where moving one point at a time cannot: round each, the free
-/// points inside the quads within a few rings move together in their
+/// under it) where moving one point at a time cannot: round each, the
+/// points inside the quads within a few rings (Hold::Free ones; anchored
+/// and pinned points stay) move together in their
 /// tangent planes to the minimum of a regularized untangling energy of
 /// their quads' corners (Garanzha et al. 2021), then onto the surface,
 /// while its eps shrinks. A region changes only if every quad of it comes
