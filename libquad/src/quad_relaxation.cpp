@@ -304,7 +304,7 @@ RelaxationResult relax_quads(QuadMesh& mesh, const SurfaceProjection& surface, c
   // What single moves left inverted, moves of whole regions may mend. Their
   // quads come out just above 0; the smoothing rounds after may not lower
   // a lowest corner, and on the templates did not lift these.
-  result.untangled = untangle_quads(mesh, surface, hold);
+  result.untangled = untangle_quads(mesh, surface, hold, options.untangling);
   if (result.untangled > 0) {
     for (int v = 0; v < num_points; ++v) projection[v] = surface.project(mesh.points[v]);
     quality = scaled_jacobians(mesh);

@@ -240,7 +240,7 @@ int untangle_quads(QuadMesh& mesh, const SurfaceProjection& surface, const std::
       eps *= untangled ? 0.3 : 0.7;
     }
     // Kept only if it mends: the best untangled state, else where it was.
-    const bool keep = best_lowest > 0;
+    const bool keep = !best_points.empty();
     for (size_t i = 0; i < free.size(); ++i) {
       mesh.points[free[i]] = keep ? best_points[i] : old_points[i];
       mesh.point_normals[free[i]] = keep ? best_normals[i] : old_normals[i];

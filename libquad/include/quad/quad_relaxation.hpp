@@ -18,6 +18,14 @@
 
 namespace quad {
 
+struct UntangleOptions {
+  /// The points inside the quads within 1, 2, ... up to this many rings of
+  /// an inverted quad move: the first region that mends is kept.
+  int rings = 3;
+  int outer_iterations = 20;   ///< rounds of: minimize, project onto the surface, adjust eps
+  int inner_iterations = 200;  ///< L-BFGS iterations per round
+};
+
 struct RelaxationOptions {
   int rounds = 50;
   /// Quads with a scaled Jacobian below this, and every vertex within
@@ -41,6 +49,9 @@ struct RelaxationOptions {
   /// (0.9 as the target: 0.005-0.01 less; docs/BENCHMARKS.md).
   int smoothing_rounds = 10;
   double smoothing_target = 0.95;
+  /// After the rounds round poor quads, before the smoothing rounds:
+  /// untangle_quads on what stays inverted (rings 0: not at all).
+  UntangleOptions untangling;
 };
 
 /// The surface made of `mesh`'s faces whose entry in `face_in_surface` is
@@ -82,14 +93,6 @@ enum class Hold : char {
   Free,
   Anchored,  ///< within anchor_reach times its mean edge length at the start of where it started (a layout vertex)
   Pinned,    ///< not at all (the boundary of a disk layout)
-};
-
-struct UntangleOptions {
-  /// The points inside the quads within 1, 2, ... up to this many rings of
-  /// an inverted quad move: the first region that mends is kept.
-  int rings = 3;
-  int outer_iterations = 20;   ///< rounds of: minimize, project onto the surface, adjust eps
-  int inner_iterations = 200;  ///< L-BFGS iterations per round
 };
 
 /// Mends quads that stay inverted (a corner against the surface normal
