@@ -190,6 +190,8 @@ Json quadmesh_report(const EmbeddingCli& cli, const embed::ProblemOptions& optio
   report["parametrization"] = {{"energy_start", quads.parametrization_energy[0]},
                                {"energy_end", quads.parametrization_energy[1]},
                                {"iterations", quads.parametrization_iterations},
+                               {"max_aspect", quad_options.max_aspect},
+                               {"aspect_iterations", quads.aspect_iterations},
                                {"moved_split_nodes", quads.moved_split_nodes}};
   report["relaxation"] = {{"moves", quads.relaxation.moves},
                           {"inverted_before", quads.relaxation.inverted_before},

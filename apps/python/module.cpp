@@ -324,12 +324,13 @@ nb::dict embed_call(const Mesh& layout, const Mesh& target, const Settings& sett
 }
 
 nb::dict quadmesh_call(const Mesh& layout, const Mesh& target, const Settings& settings, double edge_length,
-                       int faces, bool smooth, bool relax) {
+                       int faces, double max_aspect, bool smooth, bool relax) {
   auto e = embed_model(layout, target, settings);
   if (!e->result.complete) refuse_incomplete(layout, target, *e);
   quad::QuadMeshOptions options;
   options.edge_length = edge_length;
   options.faces = faces;
+  options.max_aspect = max_aspect;
   options.relax = relax;
   quad::QuadMeshResult quads;
   quad::QuadQuality quality;

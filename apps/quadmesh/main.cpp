@@ -28,7 +28,9 @@ then the paths are smoothed (Praun 2001: each re-traced through the
 middle of its two patches, same homotopy class; --no-smooth keeps them).
 Each patch gets an a x b rectangle and all patches are parametrized together
 and seamlessly: the layout edges may move across the surface, no triangle
-inverts, distortion (mostly angles) is minimized. The integer grid of every
+inverts, distortion (mostly angles) is minimized, quads may become up to
+--max-aspect times longer than wide (default 2; 1: squares) where that
+lowers their shear. The integer grid of every
 rectangle is lifted to the surface, so the quad mesh's base complex is
 exactly the layout; last, points around poor quads are relaxed on the
 surface, then all points for squarer quads (--no-relax keeps the grid as
@@ -96,6 +98,10 @@ int main(int argc, char** argv) {
                                     "target quad edge length in model units (default: mean target edge length)");
   app.add_option("--faces", quad_options.faces, "approximate number of quads instead of --edge-length")
       ->excludes(length_opt);
+  app.add_option("--max-aspect", quad_options.max_aspect,
+                 "how much longer than wide quads may be made where that lowers their shear (1: squares)")
+      ->check(CLI::Range(1.0, 100.0))
+      ->default_val(quad_options.max_aspect);
   std::vector<double> up;
   app.add_option("--up", up, "up direction of the renders, X,Y,Z (default: from the principal axes)")
       ->delimiter(',')

@@ -137,15 +137,6 @@ Chart make_chart(const quad::PatchMesh& patch_mesh, const std::vector<quad::Poly
   return quad::SeamlessParametrization(patch_mesh, polygons, settings);
 }
 
-/// A triangle's edge matrix in an orthonormal frame of its plane.
-Eigen::Matrix2d frame_edges(const std::array<Eigen::Vector3d, 3>& p) {
-  const Eigen::Vector3d e1 = p[1] - p[0], e2 = p[2] - p[0];
-  const double l1 = e1.norm();
-  Eigen::Matrix2d m;
-  m << l1, e1.dot(e2) / l1, 0, e1.cross(e2).norm() / l1;
-  return m;
-}
-
 /// The metric tensor of a chart's inverse (domain -> surface, in model units
 /// of that chart) on one of its triangles, in the triangle's own chart.
 Eigen::Matrix2d triangle_metric(const Chart& chart, int triangle) {
@@ -153,7 +144,7 @@ Eigen::Matrix2d triangle_metric(const Chart& chart, int triangle) {
   Eigen::Matrix2d plane;
   plane.col(0) = corners[1] - corners[0];
   plane.col(1) = corners[2] - corners[0];
-  const Eigen::Matrix2d jacobian = frame_edges(chart.problem().rest[triangle]) * plane.inverse();
+  const Eigen::Matrix2d jacobian = quad::rest_edge_matrix(chart.problem().rest[triangle]) * plane.inverse();
   return jacobian.transpose() * jacobian;
 }
 

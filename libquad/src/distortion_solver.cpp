@@ -49,12 +49,7 @@ std::vector<RestShape> rest_shapes(const DistortionProblem& problem) {
   const double min_area = 1e-12 * total / problem.rest.size();
   for (size_t t = 0; t < problem.rest.size(); ++t) {
     if (areas[t] <= min_area) continue;
-    const auto& p = problem.rest[t];
-    const Eigen::Vector3d e1 = p[1] - p[0], e2 = p[2] - p[0];
-    const double l1 = e1.norm();
-    Eigen::Matrix2d edges;
-    edges << l1, e1.dot(e2) / l1, 0, 2 * areas[t] / l1;
-    shapes[t].inverse = edges.inverse();
+    shapes[t].inverse = rest_edge_matrix(problem.rest[t]).inverse();
     shapes[t].weight = areas[t] * (1 + extra(t)) / weighted_total;
     shapes[t].isometric = extra(t);
   }
@@ -201,6 +196,14 @@ double energy_of(const DistortionProblem& problem, const std::vector<RestShape>&
 Eigen::Matrix2d PlaneMetric::operator()(const Eigen::Vector2d& centroid) const {
   const Eigen::Vector2d d = centroid - origin;
   return at + d.x() * slope[0] + d.y() * slope[1];
+}
+
+Eigen::Matrix2d rest_edge_matrix(const std::array<Eigen::Vector3d, 3>& p) {
+  const Eigen::Vector3d e1 = p[1] - p[0], e2 = p[2] - p[0];
+  const double l1 = e1.norm();
+  Eigen::Matrix2d m;
+  m << l1, e1.dot(e2) / l1, 0, e1.cross(e2).norm() / l1;
+  return m;
 }
 
 Eigen::Vector2d corner_position(const CornerSource& corner, const std::vector<Eigen::Vector2d>& x) {

@@ -268,6 +268,7 @@ void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::
     for (int t : patch_mesh.faces[f]) surface_area += 0.5 * patch_mesh.mesh.face_area_normal(t).norm();
   }
   SeamlessSettings settings;
+  settings.max_aspect = options.max_aspect;
   // One plane unit per quad edge, scaled so that the rectangles' total area is the surface's.
   settings.unit_length = std::sqrt(surface_area / rectangle_area);
   // The split's points are not landmarks: the regular ones (split points
@@ -278,6 +279,7 @@ void mesh_quad_layout(const embed::PathNetwork& network, const std::vector<std::
   const SeamlessParametrization seamless(patch_mesh, rectangles, settings);
   result.parametrization_energy = {seamless.energy().front(), seamless.energy().back()};
   result.parametrization_iterations = static_cast<int>(seamless.energy().size()) - 1;
+  result.aspect_iterations = seamless.aspect_iterations();
   result.uniform_weight_patches = seamless.uniform_weight_patches();
   result.moved_split_nodes = seamless.moved_nodes();
   if (!seamless.optimized())

@@ -298,6 +298,31 @@ SeamlessParametrization::SeamlessParametrization(const PatchMesh& patch_mesh, st
   x_ = std::move(solved.x);
   energy_ = std::move(solved.energy);
   optimized_ = true;
+  if (settings.max_aspect > 1 && settings.aspect_rounds > 0) free_aspect(settings);
+}
+
+void SeamlessParametrization::free_aspect(const SeamlessSettings& settings) {
+  const double bound = std::log(settings.max_aspect);
+  const size_t num_triangles = problem_.rest.size();
+  problem_.plane_metric.assign(num_triangles, PlaneMetric{});
+  DistortionSolver solver(problem_);
+  for (int round = 0; round < settings.aspect_rounds; ++round) {
+    for (size_t t = 0; t < num_triangles; ++t) {
+      const Eigen::Matrix2d rest = rest_edge_matrix(problem_.rest[t]);
+      const auto uv = triangle_uv(static_cast<int>(t));
+      Eigen::Matrix2d plane;
+      plane << uv[1] - uv[0], uv[2] - uv[0];
+      // Columns: the model vectors per unit of u and of v.
+      const Eigen::Matrix2d inverse_map = rest * plane.inverse();
+      const double log_ratio = std::log(inverse_map.col(0).norm() / inverse_map.col(1).norm());
+      if (!std::isfinite(log_ratio)) continue;  // a sliver: it has no energy
+      const double r = std::clamp(log_ratio, -bound, bound);
+      problem_.plane_metric[t].at = Eigen::Vector2d(std::exp(r / 2), std::exp(-r / 2)).asDiagonal();
+    }
+    DistortionResult solved = solver.minimize(problem_, x_, settings.solver);
+    x_ = std::move(solved.x);
+    aspect_iterations_ += static_cast<int>(solved.energy.size()) - 1;
+  }
 }
 
 std::array<Eigen::Vector2d, 3> SeamlessParametrization::triangle_uv(int triangle) const {

@@ -208,11 +208,13 @@ def embed(layout, target, landmarks=None, algo: str = "bnb", time_limit: Optiona
 def quadmesh(layout, target, landmarks=None, algo: str = "bnb", time_limit: Optional[float] = DEFAULT_TIME_LIMIT_S,
              gap: float = 0.01, threads: int = 0, progress=None, orientation: str = "auto",
              fit_layout: bool = False, edge_length: Optional[float] = None, faces: Optional[int] = None,
-             smooth: bool = True, relax: bool = True, snap: str = "auto",
+             max_aspect: float = 2.0, smooth: bool = True, relax: bool = True, snap: str = "auto",
              keep_valence_2: bool = False) -> QuadMesh:
     """Quad-remeshes `target` along the embedded `layout`, as the `quadmesh`
     command does. edge_length (model units; default the target's mean edge
     length) or faces (approximate quad count) set the resolution;
+    max_aspect (at least 1) bounds how much longer than wide quads may be
+    made to lower shear (quadmesh's --max-aspect; 1: squares);
     keep_valence_2 keeps the layout's vertices with two edges as landmarks
     (quadmesh's --keep-valence-2)."""
     if edge_length is not None and faces is not None:
@@ -221,10 +223,12 @@ def quadmesh(layout, target, landmarks=None, algo: str = "bnb", time_limit: Opti
         raise InputError(f"edge_length must be a positive length, got {edge_length}")
     if faces is not None and not faces > 0:
         raise InputError(f"faces must be a positive count, got {faces}")
+    if not (np.isfinite(max_aspect) and max_aspect >= 1):
+        raise InputError(f"max_aspect must be at least 1, got {max_aspect}")
     s = _settings(landmarks, algo, time_limit, gap, threads, progress, orientation, fit_layout, snap=snap)
     s.drop_valence_two = not keep_valence_2
     d = _core.quadmesh(_mesh(layout, "<layout array>"), _mesh(target, "<target array>"), s, float(edge_length or 0),
-                       int(faces or 0), bool(smooth), bool(relax))
+                       int(faces or 0), float(max_aspect), bool(smooth), bool(relax))
     return QuadMesh(**d)
 
 

@@ -86,6 +86,10 @@ struct DistortionResult {
   bool converged = false;
 };
 
+/// A rest triangle's edge matrix (columns p1 - p0 and p2 - p0) in an
+/// orthonormal frame of its plane, p1 - p0 along the first axis.
+Eigen::Matrix2d rest_edge_matrix(const std::array<Eigen::Vector3d, 3>& p);
+
 /// Planar position of one corner under variables `x`.
 Eigen::Vector2d corner_position(const CornerSource& corner, const std::vector<Eigen::Vector2d>& x);
 

@@ -31,6 +31,14 @@ struct QuadMeshOptions {
   /// If > 0, choose the edge length so that the quad count is as close to
   /// this as the integer counts allow (edge_length is then ignored).
   int faces = 0;
+  /// Quads may be rectangles up to max_aspect : 1 where the counts do not
+  /// fit the surface (SeamlessSettings::max_aspect); 1: squares. Over
+  /// compare-quads' 25 cases, 2 raised the mean scaled Jacobian on all 25
+  /// (armadillo template 0.880 -> 0.907, dumbbell cube 0.871 -> 0.952) and
+  /// the 5th percentile on 21, with the same inverted quads, at the cost of
+  /// longer quads: the 90th percentile of the aspect ratio rose on all 25
+  /// (docs/BENCHMARKS.md).
+  double max_aspect = 2;
   /// Relax the vertices around poor quads on the surface (quad_relaxation.hpp).
   bool relax = true;
 };
@@ -86,6 +94,7 @@ struct QuadMeshResult {
   /// the end, and its Newton iterations.
   std::array<double, 2> parametrization_energy{};
   int parametrization_iterations = 0;
+  int aspect_iterations = 0;  ///< Newton iterations of the rounds that free the quads' aspect
   /// Points of the split that moved in it: the regular ones, split points
   /// between two split faces and centres of split quads. T-junctions on a
   /// kept quad's side and the centres of other faces (cones) stay.

@@ -57,6 +57,18 @@ struct SeamlessSettings {
   /// dumbbell's 14k quads to the 100-iteration cap (35 s against 9.5 s) for
   /// the same inverted quads, give or take a few.
   DistortionSettings solver{0.9, 0.5, 100, 1e-4, {}};
+  /// Cells of the grid may be rectangles up to max_aspect : 1 instead of
+  /// squares. One count per chord cannot fit every patch the chord crosses
+  /// (an arm, then the chest): measured against squares, the optimum puts
+  /// that misfit into stretch across the grid's axes, which is shear, and
+  /// the scaled Jacobian sees it. So the solve is repeated aspect_rounds
+  /// times, each triangle's energy measured after the plane metric
+  /// diag(sqrt(r), 1 / sqrt(r)), r its current stretch along u over v
+  /// (model length per unit of u, over that per unit of v) clamped to
+  /// [1 / max_aspect, max_aspect]: stretch along the axes is then free up
+  /// to the bound, angles and areas are not. 1: squares, one solve.
+  double max_aspect = 1;
+  int aspect_rounds = 3;
   /// Mesh vertices at polygon corners that may move. Where one is a corner
   /// of every polygon round it and they turn once round it (a regular
   /// point, such as a split point between two faces split into quads), it
@@ -115,6 +127,7 @@ public:
   /// outside its triangle clamped onto it).
   SurfacePoint surface_point(const Location& location) const;
 
+  /// Its plane metrics are those of the last solve (the aspect rounds' or reoptimize's).
   const DistortionProblem& problem() const { return problem_; }
   /// How many of SeamlessSettings::movable_nodes got a variable (the regular ones).
   int moved_nodes() const { return moved_nodes_; }
@@ -123,8 +136,10 @@ public:
   /// Patches whose start map needed uniform weights (the mean-value map folded).
   int uniform_weight_patches() const { return uniform_weight_patches_; }
   const std::vector<Eigen::Vector2d>& variables() const { return x_; }
-  /// Energy at the start and after every iteration (see DistortionResult).
+  /// Energy at the start and after every iteration of the first solve, against squares (see DistortionResult).
   const std::vector<double>& energy() const { return energy_; }
+  /// Newton iterations of the aspect rounds (SeamlessSettings::max_aspect), all rounds together.
+  int aspect_iterations() const { return aspect_iterations_; }
   /// Patch (index into the patches given) of each problem triangle.
   const std::vector<int>& triangle_patch() const { return triangle_patch_; }
   /// Mesh face (of the patch mesh) of each problem triangle; its corners
@@ -155,6 +170,7 @@ private:
   std::vector<double> energy_;
   int uniform_weight_patches_ = 0;
   int moved_nodes_ = 0;
+  int aspect_iterations_ = 0;
   bool optimized_ = false;
   std::vector<int> triangle_patch_;
   std::vector<int> triangle_face_;  ///< mesh face of each problem triangle
@@ -164,6 +180,8 @@ private:
   std::vector<std::array<Motion, 3>> crossing_;
   std::vector<int> first_triangle_;  ///< per patch
   Eigen::Vector3d barycentric(int triangle, const Eigen::Vector2d& uv) const;
+  /// The rounds of SeamlessSettings::max_aspect.
+  void free_aspect(const SeamlessSettings& settings);
 };
 
 }  // namespace quad
