@@ -149,6 +149,16 @@ TEST_CASE("quadmesh: cube layout on a sphere, --faces and --edge-length", "[apps
     REQUIRE(report["flipped_quads"] == 0);
     REQUIRE(report["min_scaled_jacobian"].get<double>() > 0.3);
     REQUIRE(report["irregular_vertices"] == nlohmann::json{{"3", 8}});
+    REQUIRE(report["parametrization"]["max_aspect"] == 2.0);
+  }
+  SECTION("--max-aspect 1: squares, no aspect rounds") {
+    const auto r = run("--layout " + cube + " " + sphere + " --edge-length 0.2 --max-aspect 1 --out " + dir.file("c"), dir);
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    const auto report = read_report(dir.file("c"));
+    REQUIRE(report["parametrization"]["max_aspect"] == 1.0);
+    REQUIRE(report["parametrization"]["aspect_iterations"] == 0);
+    REQUIRE(report["flipped_quads"] == 0);
   }
   SECTION("--faces") {
     const auto r = run("--layout " + cube + " " + sphere + " --faces 600 --out " + dir.file("b"), dir);
@@ -200,6 +210,8 @@ TEST_CASE("quadmesh: refusals exit with 2 and write nothing", "[apps]") {
 TEST_CASE("quadmesh: usage errors exit with 1", "[apps]") {
   TempDir dir;
   REQUIRE(run("--faces 10 --edge-length 0.1 --layout a.obj b.obj", dir).exit_code == 1);
+  REQUIRE(run("--max-aspect 0.5 --layout a.obj b.obj", dir).exit_code == 1);
+  REQUIRE(run("--max-aspect nan --layout a.obj b.obj", dir).exit_code == 1);
   REQUIRE(run("", dir).exit_code == 1);
   REQUIRE(run("--help", dir).exit_code == 0);
 }

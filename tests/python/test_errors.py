@@ -95,3 +95,9 @@ def test_bad_settings_raise_value_errors():
                    {"snap": "corners"}):
         with pytest.raises(ValueError):
             le.embed(FISH / "fish_layout.obj", FISH / "fish.obj", **kwargs)
+
+
+def test_quadmesh_refuses_a_max_aspect_below_one():
+    for bad in (0.5, float("nan")):
+        with pytest.raises(le.InputError, match=r"^max_aspect must be at least 1"):
+            le.quadmesh(FISH / "fish_layout.obj", FISH / "fish.obj", max_aspect=bad)

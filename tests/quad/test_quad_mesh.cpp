@@ -624,6 +624,81 @@ TEST_CASE("SeamlessParametrization: injective, corners pinned, charts glued acro
   REQUIRE(worst < 1e-9);
 }
 
+namespace {
+
+/// Area-weighted mean of |cos| of the angle between the grid's axes on the
+/// surface: the model vectors per unit of u and of v of each triangle's map,
+/// from its 3D corners and its uv.
+double mean_grid_shear(const quad::SeamlessParametrization& param) {
+  double sum = 0, area = 0;
+  for (size_t t = 0; t < param.problem().rest.size(); ++t) {
+    const auto& p = param.problem().rest[t];
+    const auto uv = param.triangle_uv(static_cast<int>(t));
+    Eigen::Matrix<double, 3, 2> model;
+    model << p[1] - p[0], p[2] - p[0];
+    Eigen::Matrix2d plane;
+    plane << uv[1] - uv[0], uv[2] - uv[0];
+    const Eigen::Matrix<double, 3, 2> axes = model * plane.inverse();
+    const double a = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
+    if (!(a > 1e-12)) continue;
+    sum += a * std::abs(axes.col(0).normalized().dot(axes.col(1).normalized()));
+    area += a;
+  }
+  return sum / area;
+}
+
+}  // namespace
+
+TEST_CASE("SeamlessParametrization: freeing the quads' aspect lowers the grid's shear, nothing inverts", "[quad]") {
+  // Every side 5 quads on a 1.5 x 1 x 0.8 ellipsoid: the counts do not fit
+  // the patches, so squares must shear.
+  PolygonSoup blob = shapes::icosphere(8);
+  for (auto& p : blob.points) p = p.cwiseProduct(Eigen::Vector3d(1.5, 1.0, 0.8));
+  const Embedded e = embed_greedy_on(blob, shapes::cube_layout());
+  const quad::PatchMesh pm = quad::make_patch_mesh(e.network);
+  const std::vector<quad::PolygonPatch> rectangles = square_patches(e.layout, pm, 5);
+  quad::SeamlessSettings squares;
+  squares.unit_length = 0.4;
+  quad::SeamlessSettings free = squares;
+  free.max_aspect = 2;
+  const quad::SeamlessParametrization square_param(pm, rectangles, squares);
+  const quad::SeamlessParametrization param(pm, rectangles, free);
+
+  REQUIRE(square_param.aspect_iterations() == 0);
+  REQUIRE(square_param.problem().plane_metric.empty());
+  REQUIRE(param.aspect_iterations() > 0);
+  // The first solve is the same; the rounds come after it.
+  REQUIRE(param.energy() == square_param.energy());
+  REQUIRE(quad::count_inverted(param.problem(), param.variables()) == 0);
+  // Each metric stretches along the axes only, keeps areas, and stays within the bound.
+  const auto& metrics = param.problem().plane_metric;
+  REQUIRE(metrics.size() == param.problem().rest.size());
+  int stretched = 0;
+  for (const auto& m : metrics) {
+    REQUIRE(m.at(0, 1) == 0);
+    REQUIRE(m.at(1, 0) == 0);
+    REQUIRE(m.at.determinant() == Approx(1).epsilon(1e-12));
+    const double ratio = m.at(0, 0) / m.at(1, 1);
+    REQUIRE(ratio <= 2 * (1 + 1e-12));
+    REQUIRE(ratio >= 0.5 * (1 - 1e-12));
+    stretched += std::abs(ratio - 1) > 0.05;
+  }
+  REQUIRE(stretched > 0);
+  const double before = mean_grid_shear(square_param), after = mean_grid_shear(param);
+  INFO("mean |cos| between the grid's axes: squares " << before << ", aspect free " << after);
+  REQUIRE(after < 0.9 * before);
+  // Landmarks stay at their rectangles' corners.
+  const auto& corner_uv = rectangles.front().corners;
+  for (size_t t = 0; t < param.triangle_faces().size(); ++t) {
+    const int f = param.triangle_patch()[t];
+    const auto fv = pm.mesh.face_vertices(param.triangle_faces()[t]);
+    const auto uv = param.triangle_uv(static_cast<int>(t));
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < 4; ++k)
+        if (fv[c] == pm.boundary[f][pm.corner_index[f][k]]) REQUIRE(uv[c] == corner_uv[k]);
+  }
+}
+
 TEST_CASE("SeamlessParametrization: regular corners given as movable leave their vertices, cones stay", "[quad]") {
   PolygonSoup blob = shapes::icosphere(8);
   for (auto& p : blob.points) p = p.cwiseProduct(Eigen::Vector3d(1.5, 1.0, 0.8));
