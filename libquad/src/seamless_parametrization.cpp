@@ -306,6 +306,8 @@ void SeamlessParametrization::free_aspect(const SeamlessSettings& settings) {
   const size_t num_triangles = problem_.rest.size();
   problem_.plane_metric.assign(num_triangles, PlaneMetric{});
   DistortionSolver solver(problem_);
+  DistortionSettings round_settings = settings.solver;
+  round_settings.max_iterations = settings.aspect_round_iterations;
   for (int round = 0; round < settings.aspect_rounds; ++round) {
     for (size_t t = 0; t < num_triangles; ++t) {
       const Eigen::Matrix2d rest = rest_edge_matrix(problem_.rest[t]);
@@ -319,7 +321,7 @@ void SeamlessParametrization::free_aspect(const SeamlessSettings& settings) {
       const double r = std::clamp(log_ratio, -bound, bound);
       problem_.plane_metric[t].at = Eigen::Vector2d(std::exp(r / 2), std::exp(-r / 2)).asDiagonal();
     }
-    DistortionResult solved = solver.minimize(problem_, x_, settings.solver);
+    DistortionResult solved = solver.minimize(problem_, x_, round_settings);
     x_ = std::move(solved.x);
     aspect_iterations_ += static_cast<int>(solved.energy.size()) - 1;
   }

@@ -69,6 +69,11 @@ struct SeamlessSettings {
   /// to the bound, angles and areas are not. 1: squares, one solve.
   double max_aspect = 1;
   int aspect_rounds = 3;
+  /// Newton iterations per round: each starts from the optimum of the
+  /// last, and on the templates the three rounds took 13 together; where
+  /// the first solve ran to its cap (unsmoothed paths through the
+  /// dumbbell's neck), uncapped rounds doubled the quad stage.
+  int aspect_round_iterations = 10;
   /// Mesh vertices at polygon corners that may move. Where one is a corner
   /// of every polygon round it and they turn once round it (a regular
   /// point, such as a split point between two faces split into quads), it
