@@ -564,38 +564,56 @@ PolygonSoup subdivided_cube_layout() {
 
 }  // namespace
 
-TEST_CASE("SeamlessParametrization: injective, corners pinned, charts glued across every layout edge", "[quad]") {
+namespace {
+
+PolygonSoup ellipsoid() {
   PolygonSoup blob = shapes::icosphere(8);
   for (auto& p : blob.points) p = p.cwiseProduct(Eigen::Vector3d(1.5, 1.0, 0.8));
-  const Embedded e = embed_greedy_on(blob, shapes::cube_layout());
+  return blob;
+}
+
+/// The cube layout on a 1.5 x 1 x 0.8 ellipsoid, every side 5 quads
+/// (consistent on a cube; the patches are not squares).
+struct EllipsoidCube {
+  const Embedded e = embed_greedy_on(ellipsoid(), shapes::cube_layout());
   const quad::PatchMesh pm = quad::make_patch_mesh(e.network);
-  const auto& layout = e.layout;
-  // Every side 5 quads: consistent on a cube.
-  const std::vector<quad::PolygonPatch> rectangles = square_patches(layout, pm, 5);
-  const auto& corner_uv = rectangles.front().corners;  // the same for every patch
+  const std::vector<quad::PolygonPatch> rectangles = square_patches(e.layout, pm, 5);
+};
+
+/// Requires every landmark to be at its rectangle's corner in every chart
+/// it appears in; returns how many triangle corners were landmarks.
+int require_landmarks_at_corners(const quad::SeamlessParametrization& param, const EllipsoidCube& cube) {
+  const auto& corner_uv = cube.rectangles.front().corners;  // the same for every patch
+  int landmark_corners = 0;
+  for (size_t t = 0; t < param.triangle_faces().size(); ++t) {
+    const int f = param.triangle_patch()[t];
+    const auto fv = cube.pm.mesh.face_vertices(param.triangle_faces()[t]);
+    const auto uv = param.triangle_uv(static_cast<int>(t));
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < 4; ++k)
+        if (fv[c] == cube.pm.boundary[f][cube.pm.corner_index[f][k]]) {
+          REQUIRE(uv[c] == corner_uv[k]);
+          ++landmark_corners;
+        }
+  }
+  return landmark_corners;
+}
+
+}  // namespace
+
+TEST_CASE("SeamlessParametrization: injective, corners pinned, charts glued across every layout edge", "[quad]") {
+  const EllipsoidCube cube;
+  const auto& layout = cube.e.layout;
+  const auto& corner_uv = cube.rectangles.front().corners;
   quad::SeamlessSettings settings;
   settings.unit_length = 0.4;
-  const quad::SeamlessParametrization param(pm, rectangles, settings);
+  const quad::SeamlessParametrization param(cube.pm, cube.rectangles, settings);
 
   REQUIRE(quad::count_inverted(param.problem(), param.variables()) == 0);
   const auto& energy = param.energy();
   REQUIRE(energy.size() >= 2);
   for (size_t i = 1; i < energy.size(); ++i) REQUIRE(energy[i] <= energy[i - 1]);
-
-  // A landmark is at its rectangle's corner in every chart it appears in.
-  int landmark_corners = 0;
-  for (size_t t = 0; t < param.triangle_faces().size(); ++t) {
-    const int f = param.triangle_patch()[t];
-    const auto fv = pm.mesh.face_vertices(param.triangle_faces()[t]);
-    const auto uv = param.triangle_uv(static_cast<int>(t));
-    for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < 4; ++k)
-        if (fv[c] == pm.boundary[f][pm.corner_index[f][k]]) {
-          REQUIRE(uv[c] == corner_uv[k]);
-          ++landmark_corners;
-        }
-  }
-  REQUIRE(landmark_corners > 0);
+  REQUIRE(require_landmarks_at_corners(param, cube) > 0);
 
   // A point of a shared side, lifted from either patch's chart, is one
   // surface point: the transitions glue the charts.
@@ -650,19 +668,14 @@ double mean_grid_shear(const quad::SeamlessParametrization& param) {
 }  // namespace
 
 TEST_CASE("SeamlessParametrization: freeing the quads' aspect lowers the grid's shear, nothing inverts", "[quad]") {
-  // Every side 5 quads on a 1.5 x 1 x 0.8 ellipsoid: the counts do not fit
-  // the patches, so squares must shear.
-  PolygonSoup blob = shapes::icosphere(8);
-  for (auto& p : blob.points) p = p.cwiseProduct(Eigen::Vector3d(1.5, 1.0, 0.8));
-  const Embedded e = embed_greedy_on(blob, shapes::cube_layout());
-  const quad::PatchMesh pm = quad::make_patch_mesh(e.network);
-  const std::vector<quad::PolygonPatch> rectangles = square_patches(e.layout, pm, 5);
+  // The counts do not fit the ellipsoid's patches, so squares must shear.
+  const EllipsoidCube cube;
   quad::SeamlessSettings squares;
   squares.unit_length = 0.4;
   quad::SeamlessSettings free = squares;
   free.max_aspect = 2;
-  const quad::SeamlessParametrization square_param(pm, rectangles, squares);
-  const quad::SeamlessParametrization param(pm, rectangles, free);
+  const quad::SeamlessParametrization square_param(cube.pm, cube.rectangles, squares);
+  const quad::SeamlessParametrization param(cube.pm, cube.rectangles, free);
 
   REQUIRE(square_param.aspect_iterations() == 0);
   REQUIRE(square_param.problem().plane_metric.empty());
@@ -687,21 +700,11 @@ TEST_CASE("SeamlessParametrization: freeing the quads' aspect lowers the grid's 
   const double before = mean_grid_shear(square_param), after = mean_grid_shear(param);
   INFO("mean |cos| between the grid's axes: squares " << before << ", aspect free " << after);
   REQUIRE(after < 0.9 * before);
-  // Landmarks stay at their rectangles' corners.
-  const auto& corner_uv = rectangles.front().corners;
-  for (size_t t = 0; t < param.triangle_faces().size(); ++t) {
-    const int f = param.triangle_patch()[t];
-    const auto fv = pm.mesh.face_vertices(param.triangle_faces()[t]);
-    const auto uv = param.triangle_uv(static_cast<int>(t));
-    for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < 4; ++k)
-        if (fv[c] == pm.boundary[f][pm.corner_index[f][k]]) REQUIRE(uv[c] == corner_uv[k]);
-  }
+  REQUIRE(require_landmarks_at_corners(param, cube) > 0);
 }
 
 TEST_CASE("SeamlessParametrization: regular corners given as movable leave their vertices, cones stay", "[quad]") {
-  PolygonSoup blob = shapes::icosphere(8);
-  for (auto& p : blob.points) p = p.cwiseProduct(Eigen::Vector3d(1.5, 1.0, 0.8));
+  const PolygonSoup blob = ellipsoid();
   PolygonSoup layout_soup = subdivided_cube_layout();
   for (auto& p : layout_soup.points) p = p.cwiseProduct(Eigen::Vector3d(1.5, 1.0, 0.8));
   const Embedded e = embed_greedy_on(blob, layout_soup);
