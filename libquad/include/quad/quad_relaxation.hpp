@@ -20,8 +20,11 @@ namespace quad {
 
 struct UntangleOptions {
   /// The points inside the quads within 1, 2, ... up to this many rings of
-  /// an inverted quad move: the first region that mends is kept.
-  int rings = 3;
+  /// an inverted quad move: the first region that mends is kept. 3 left the
+  /// cow template 10 inverted quads, 5 leaves 3 (4 left 10, 8 and 12 left
+  /// 3); each region that does not mend costs its rounds, so layouts with
+  /// many unmendable quads take longer (docs/BENCHMARKS.md).
+  int rings = 5;
   int outer_iterations = 20;   ///< rounds of: minimize, project onto the surface, adjust eps
   int inner_iterations = 200;  ///< L-BFGS iterations per round
 };
