@@ -9,7 +9,8 @@
 # data's layouts, the bundled examples, make-layout templates from 24
 # farthest points on shared real shapes, the penguin control mesh.
 #
-# usage: scripts/compare-quads.sh [BIN_DIR] [OUT_DIR]   (defaults: build/bin, build/compare-quads)
+# usage: scripts/compare-quads.sh [BIN_DIR] [OUT_DIR] [CASES]   (defaults: build/bin, build/compare-quads, all)
+# CASES: names of the cases to run, space-separated (e.g. "homer cow"), as in the first column.
 # Prints one line per case and model: quads, inverted, min / mean / 5th percentile scaled Jacobian,
 # median / 90th percentile aspect ratio (scripts/bench/aspect_ratio.py: longer over shorter pair of
 # opposite edges, which the scaled Jacobian does not see), seconds.
@@ -17,6 +18,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${1:-build/bin}
 out=${2:-build/compare-quads}
+only=${3:-}
 data=../shared/data
 check=../shared/tools/quadcheck.py
 [ -x "$bin/quadmesh" ] || { echo "compare-quads: $bin/quadmesh not found (build first: scripts/build.sh build)" >&2; exit 2; }
@@ -34,9 +36,12 @@ quality() {  # OBJ TARGET -> "quads inverted min mean p05 aspect_p50 aspect_p90"
     "$("$py" scripts/bench/aspect_ratio.py "$1")"
 }
 
+wanted() { [ -z "$only" ] || [[ " $only " == *" $1 "* ]]; }
+
 run_case() {  # NAME TARGET quadmesh-args...
   local name=$1 target=$2
   shift 2
+  wanted "$name" || return 0
   local dir="$out/$name"
   rm -rf "$dir"
   local start end
@@ -85,6 +90,7 @@ for model in "homer $common/homer.obj" "cheburashka $common/cheburashka.obj" "sp
              "bunny-template $objects/bunny/bunny.obj" "cow $data/github-libigl-tutorial-data/cow.off" \
              "hand-closed $objects/hand/hand_closed.obj"; do
   set -- $model
+  wanted "$1" || continue
   "$py" scripts/bench/farthest_points.py "$2" 24 "$out/$1-landmarks.txt"
   "$bin/make-layout" "$2" "$out/$1-landmarks.txt" --out "$out/$1-layout.obj" -q
   run_case "$1" "$2" --layout "$out/$1-layout.obj" --landmarks "$out/$1-landmarks.txt"
