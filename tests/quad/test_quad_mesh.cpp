@@ -562,10 +562,6 @@ PolygonSoup subdivided_cube_layout() {
   return soup;
 }
 
-}  // namespace
-
-namespace {
-
 PolygonSoup ellipsoid() {
   PolygonSoup blob = shapes::icosphere(8);
   for (auto& p : blob.points) p = p.cwiseProduct(Eigen::Vector3d(1.5, 1.0, 0.8));
