@@ -251,9 +251,12 @@ int untangle_quads(QuadMesh& mesh, const SurfaceProjection& surface, const std::
     return true;
   };
   // The smallest region that mends: the larger ones disturb more good quads.
-  for (size_t seed = 0; seed < mesh.quads.size(); ++seed)
-    for (int rings = 1; quality[seed] <= 0 && rings <= options.rings; ++rings)
+  int regions = 0;
+  for (size_t seed = 0; seed < mesh.quads.size() && regions < options.max_regions; ++seed)
+    for (int rings = 1; quality[seed] <= 0 && rings <= options.rings && regions < options.max_regions; ++rings) {
+      ++regions;
       if (untangle_round(static_cast<int>(seed), rings)) break;
+    }
   return mended;
 }
 

@@ -194,6 +194,13 @@ TEST_CASE("untangle_quads: a grid's inner block turned over unfolds, the boundar
     REQUIRE(quad::untangle_quads(forced, surface, hold) == 0);
     REQUIRE(forced.points == held);
   }
+  SECTION("no regions left to try, nothing moves") {
+    quad::QuadMesh budgetless = folded;
+    quad::UntangleOptions options;
+    options.max_regions = 0;
+    REQUIRE(quad::untangle_quads(budgetless, surface, hold, options) == 0);
+    REQUIRE(budgetless.points == folded.points);
+  }
   SECTION("nothing inverted, nothing moves") {
     quad::QuadMesh regular = grid;
     REQUIRE(quad::untangle_quads(regular, surface, hold) == 0);

@@ -25,6 +25,13 @@ struct UntangleOptions {
   /// 3); each region that does not mend costs its rounds, so layouts with
   /// many unmendable quads take longer (docs/BENCHMARKS.md).
   int rings = 5;
+  /// Regions tried in all (each ring count round each quad is one). A
+  /// region that does not mend runs all its rounds: at five rings about
+  /// 0.15 s per quad that none mends (random-landmark sphere20k, seed 1),
+  /// so a layout with thousands of them would take minutes. 2000 is four
+  /// times the most any measured case tried (483, that sphere unsmoothed);
+  /// the quads left are counted and named as inverted ones always are.
+  int max_regions = 2000;
   int outer_iterations = 20;   ///< rounds of: minimize, project onto the surface, adjust eps
   int inner_iterations = 200;  ///< L-BFGS iterations per round
 };
