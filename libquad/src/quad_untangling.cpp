@@ -172,28 +172,24 @@ int untangle_quads(QuadMesh& mesh, const SurfaceProjection& surface, const std::
       region = std::move(grown);
     }
     std::vector<int> free;
-    std::set<int> affected;
+    std::set<int> seen, affected;
     for (int q : region)
       for (int v : mesh.quads[q]) {
-        if (hold[v] != Hold::Free || std::find(free.begin(), free.end(), v) != free.end()) continue;
+        if (hold[v] != Hold::Free || !seen.insert(v).second) continue;
         if (std::all_of(quads_at[v].begin(), quads_at[v].end(), [&](int w) { return region.count(w) > 0; })) {
           free.push_back(v);
           affected.insert(quads_at[v].begin(), quads_at[v].end());
         }
       }
     if (free.empty()) return false;
-    auto inverted_in = [&] {
-      int n = 0;
-      for (int q : affected) n += scaled_jacobian(mesh, q) <= 0;
-      return n;
-    };
+    int before = 0;  // inverted quads of the region
+    for (int q : affected) before += quality[q] <= 0;
+    if (before == 0) return false;
     auto lowest_in = [&] {
       double lowest = 1;
       for (int q : affected) lowest = std::min(lowest, scaled_jacobian(mesh, q));
       return lowest;
     };
-    const int before = inverted_in();
-    if (before == 0) return false;
     std::vector<Eigen::Vector3d> old_points, old_normals;
     for (int v : free) {
       old_points.push_back(mesh.points[v]);
@@ -223,9 +219,9 @@ int untangle_quads(QuadMesh& mesh, const SurfaceProjection& surface, const std::
         mesh.points[v] = onto.position;
         mesh.point_normals[v] = onto.normal;
       }
-      const bool untangled = inverted_in() == 0;
+      const double lowest = lowest_in();
+      const bool untangled = lowest > 0;
       if (untangled) {
-        const double lowest = lowest_in();
         if (lowest > best_lowest) {
           best_lowest = lowest;
           best_points.clear();
